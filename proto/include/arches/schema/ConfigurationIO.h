@@ -1,0 +1,65 @@
+// Reading and writing Configuration/Analysis messages as files: length-delimited binary
+// streams (one or more messages) and the proto3 JSON mapping (for humans and other tools).
+#pragma once
+
+#include <cstddef>
+#include <istream>
+#include <memory>
+#include <ostream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <google/protobuf/message.h>
+
+#include "arches/v1/analysis.pb.h"
+#include "arches/v1/configuration.pb.h"
+
+namespace arches::schema {
+
+// A file or byte buffer that cannot be decoded; the message names the file and the problem.
+struct DecodeError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Largest single message accepted from a file or a socket (a 10^6-sphere configuration is
+// about 60 MB, so this leaves room without letting a corrupt length allocate gigabytes).
+inline constexpr std::size_t kMaxMessageBytes = 256u << 20;
+
+enum class FileFormat { Binary, Json };
+
+// Binary if the file does not start (after whitespace) with '{'.
+FileFormat detectFormat(const std::string& path);
+
+// Every configuration in a file: a length-delimited binary stream or one JSON object
+// (a JSON array of objects, or one object per line, are accepted too).
+std::vector<v1::Configuration> readConfigurations(const std::string& path);
+
+// Streams a length-delimited binary file one message at a time.
+class DelimitedReader {
+ public:
+  explicit DelimitedReader(const std::string& path);
+  ~DelimitedReader();
+  DelimitedReader(const DelimitedReader&) = delete;
+  DelimitedReader& operator=(const DelimitedReader&) = delete;
+  // False at a clean end of file; throws DecodeError on a truncated or corrupt message.
+  bool next(google::protobuf::Message& message);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+void writeDelimited(std::ostream& out, const google::protobuf::Message& message);
+
+std::string toJson(const google::protobuf::Message& message, bool pretty = true);
+void fromJson(const std::string& json, google::protobuf::Message& message,
+              const std::string& what = "JSON input");
+
+// Parses one message from raw bytes (a socket frame); throws DecodeError with the reason.
+void parseBinary(const void* data, std::size_t size, google::protobuf::Message& message,
+                 const std::string& what = "message");
+
+std::string versionString();
+
+}  // namespace arches::schema

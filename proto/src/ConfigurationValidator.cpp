@@ -1,0 +1,85 @@
+// Every check a receiver needs before indexing arrays with ids taken from a message.
+#include "arches/schema/ConfigurationValidator.h"
+
+#include <cmath>
+#include <string>
+
+#include "arches/schema/Ids.h"
+
+namespace arches::schema {
+
+namespace {
+
+[[noreturn]] void fail(const std::string& what) { throw InvalidConfiguration("invalid configuration: " + what); }
+
+std::string num(double v) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.17g", v);
+  return buffer;
+}
+
+void checkCoordinates(const google::protobuf::RepeatedField<double>& xyz, const char* name) {
+  if (xyz.size() % 3 != 0) fail(std::string(name) + " has " + std::to_string(xyz.size()) + " values, not a multiple of 3");
+  for (int k = 0; k < xyz.size(); ++k)
+    if (!std::isfinite(xyz[k])) fail(std::string(name) + "[" + std::to_string(k) + "] = " + num(xyz[k]) + " is not finite");
+}
+
+}  // namespace
+
+void validate(const v1::Configuration& config, const ValidationOptions& options) {
+  if (config.schema_version() != kSchemaVersion)
+    fail("schema_version " + std::to_string(config.schema_version()) + " is not the supported " +
+         std::to_string(kSchemaVersion));
+  if (!config.has_box()) fail("box is missing");
+  const auto& box = config.box();
+  if (!(std::isfinite(box.lx()) && box.lx() > 0)) fail("box.lx = " + num(box.lx()) + " must be finite and positive");
+  if (!(std::isfinite(box.ly()) && box.ly() > 0)) fail("box.ly = " + num(box.ly()) + " must be finite and positive");
+  if (!(std::isfinite(config.diameter()) && config.diameter() > 0))
+    fail("diameter = " + num(config.diameter()) + " must be finite and positive");
+  if ((box.periodic_x() && box.lx() < config.diameter()) || (box.periodic_y() && box.ly() < config.diameter()))
+    fail("a periodic box side is shorter than the sphere diameter");
+
+  checkCoordinates(config.positions(), "positions");
+  checkCoordinates(config.base_positions(), "base_positions");
+  const long long n_mobile = config.positions_size() / 3;
+  const long long n_base = config.base_positions_size() / 3;
+  if (options.require_mobile_spheres && n_mobile == 0) fail("no mobile spheres (empty configuration)");
+  if (n_mobile + n_base > (1ll << 30)) fail("too many spheres: " + std::to_string(n_mobile + n_base));
+
+  if (config.supports_size() != 3 * n_mobile)
+    fail("supports has " + std::to_string(config.supports_size()) + " entries; 3 × " + std::to_string(n_mobile) +
+         " mobile spheres = " + std::to_string(3 * n_mobile) + " expected");
+  const long long id_end = n_mobile + n_base;
+  for (long long i = 0; i < n_mobile; ++i) {
+    const int s[3] = {config.supports(3 * i), config.supports(3 * i + 1), config.supports(3 * i + 2)};
+    int unstable = 0, floor = 0;
+    for (int k = 0; k < 3; ++k) {
+      const std::string where = "supports[" + std::to_string(3 * i + k) + "] (sphere " + std::to_string(i) + ") = " +
+                                std::to_string(s[k]);
+      if (s[k] < kUnstableId || s[k] >= id_end)
+        fail(where + " is out of range [" + std::to_string(kUnstableId) + ", " + std::to_string(id_end) + ")");
+      if (s[k] == i) fail(where + ": a sphere cannot support itself");
+      unstable += s[k] == kUnstableId;
+      floor += s[k] == kFloorId;
+    }
+    if (unstable != 0 && unstable != 3)
+      fail("sphere " + std::to_string(i) + " mixes UNSTABLE (-2) with real supports");
+    if (floor != 0 && floor != 3)
+      fail("sphere " + std::to_string(i) + " mixes FLOOR (-1) with sphere supports; a floor contact carries the whole weight");
+    if (unstable == 0 && floor == 0 && (s[0] == s[1] || s[0] == s[2] || s[1] == s[2]))
+      fail("sphere " + std::to_string(i) + " lists the same support twice");
+  }
+
+  if (!options.check_contacts) return;
+  if (config.contacts_size() % 2 != 0)
+    fail("contacts has " + std::to_string(config.contacts_size()) + " entries, not a whole number of pairs");
+  for (int k = 0; k < config.contacts_size(); k += 2) {
+    const int a = config.contacts(k), b = config.contacts(k + 1);
+    const std::string where = "contact " + std::to_string(k / 2) + " (" + std::to_string(a) + ", " + std::to_string(b) + ")";
+    if (a < 0 || a >= id_end) fail(where + ": first id out of range [0, " + std::to_string(id_end) + ")");
+    if (b < kFloorId || b >= id_end) fail(where + ": second id out of range [-1, " + std::to_string(id_end) + ")");
+    if (a == b) fail(where + ": a sphere cannot touch itself");
+  }
+}
+
+}  // namespace arches::schema

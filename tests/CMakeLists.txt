@@ -1,0 +1,13 @@
+# GoogleTest suites, one folder per component. ctest runs them all (scripts/run-tests.sh).
+function(arches_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main GTest::gmock arches_warnings)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "ARCHES_TEST_DATA=${PROJECT_SOURCE_DIR}/examples")
+endfunction()
+
+foreach(suite schema analyzer generator store pipeline)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)
+    add_subdirectory(${suite})
+  endif()
+endforeach()

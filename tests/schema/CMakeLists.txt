@@ -1,0 +1,1 @@
+arches_add_test(schema_tests SOURCES ConfigurationIO_TEST.cpp ConfigurationValidator_TEST.cpp LIBS arches_schema)
