@@ -32,7 +32,7 @@ target_compile_options(arches_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshad
 set(ARCHES_VERSION_STRING "${PROJECT_VERSION}")
 
 add_subdirectory(proto)
-foreach(component analyzer generator store)
+foreach(component transport analyzer generator store)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
     add_subdirectory(${component})
   endif()
