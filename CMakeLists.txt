@@ -38,6 +38,15 @@ foreach(component transport analyzer generator store)
   endif()
 endforeach()
 
+# The three executables are what the Docker image and `cmake --install` ship.
+include(GNUInstallDirs)
+foreach(executable arches-generator arches-analyzer arches-store)
+  if(TARGET ${executable})
+    install(TARGETS ${executable} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  endif()
+endforeach()
+install(DIRECTORY ${CMAKE_BINARY_DIR}/python/ DESTINATION ${CMAKE_INSTALL_DATADIR}/arches/python)
+
 if(ARCHES_BUILD_TESTS)
   enable_testing()
   find_package(GTest CONFIG REQUIRED)
