@@ -1,0 +1,95 @@
+// The producing end of a stream (a generator run or a replay): binds a PUSH socket that
+// analyzer workers connect to, announces the stream to the store over its control channel,
+// keeps every item until the store reports it durably stored, re-sends what the store reports
+// missing (a worker or the store killed mid-run loses its queue), and finishes once the store
+// confirms the whole stream.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <map>
+#include <stdexcept>
+#include <string>
+
+#include <zmq.hpp>
+
+#include "arches/transport/Endpoints.h"
+#include "arches/transport/Rejections.h"
+#include "arches/transport/Sockets.h"
+#include "arches/v1/pipeline.pb.h"
+
+namespace arches::transport {
+
+// Raised from Producer::send when SIGINT/SIGTERM arrived while it was waiting for a worker.
+struct Interrupted : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct ProducerOptions {
+  std::string work_endpoint = kDefaultWorkEndpoint;        // bound here; workers connect
+  std::string control_endpoint = kDefaultControlEndpoint;  // the store's ROUTER; connected
+  std::string stream_id;                                   // required, unique per stream
+  v1::StreamKind kind = v1::STREAM_KIND_RUN;
+  v1::AnalysisRequest request;
+  std::string producer_name;
+  std::string description;
+  SocketOptions sockets;
+  std::chrono::milliseconds heartbeat{1000};
+  // How long finish() waits for the store to confirm the stream (0: forever). After a
+  // shutdown signal it waits at most shutdown_grace.
+  std::chrono::milliseconds completion_timeout{std::chrono::minutes(10)};
+  std::chrono::milliseconds shutdown_grace{std::chrono::seconds(10)};
+};
+
+struct ProducerSummary {
+  std::uint64_t items = 0;         // items in the stream
+  std::uint64_t resent = 0;        // items sent again on the store's request
+  std::uint64_t analysis_id = 0;   // as reported by the store (0 if it never answered)
+  bool complete = false;           // the store confirmed every item stored
+  std::uint64_t rejected = 0;      // bad frames received on the control channel
+};
+
+class Producer {
+ public:
+  Producer(zmq::context_t& context, ProducerOptions options);
+  ~Producer();
+  Producer(const Producer&) = delete;
+  Producer& operator=(const Producer&) = delete;
+
+  // Queues one serialized Configuration as the next item; blocks while no worker can take it,
+  // answering the store meanwhile. Returns the item index. Throws Interrupted on a signal.
+  std::uint64_t send(std::string configuration_bytes);
+
+  // Announces the end (expected count) and serves resend requests until the store reports
+  // the stream complete, the timeout passes, or a signal arrives.
+  ProducerSummary finish();
+
+  std::uint64_t sent() const { return next_item_; }
+  std::size_t retained() const { return retained_.size(); }
+  std::uint64_t analysisId() const { return analysis_id_; }
+
+ private:
+  void sendControl(const v1::Envelope& envelope);
+  void sendStartOrHeartbeat();
+  void serviceControl(std::chrono::milliseconds wait);
+  void handleStatus(const v1::StreamStatus& status);
+  bool pushWork(zmq::message_t frame, std::chrono::steady_clock::time_point deadline,
+                bool interruptible);
+  zmq::message_t workFrame(std::uint64_t item, const std::string& bytes) const;
+
+  ProducerOptions options_;
+  zmq::socket_t work_;
+  zmq::socket_t control_;
+  Rejections rejections_{"producer"};
+  std::map<std::uint64_t, std::string> retained_;  // item -> configuration bytes, until stored
+  std::map<std::uint64_t, bool> resend_queue_;
+  std::uint64_t next_item_ = 0;
+  std::uint64_t resent_ = 0;
+  std::uint64_t analysis_id_ = 0;
+  bool acknowledged_ = false;   // the store has answered at least once
+  bool ending_ = false;
+  bool complete_ = false;
+  std::chrono::steady_clock::time_point last_control_{};
+};
+
+}  // namespace arches::transport

@@ -1,0 +1,205 @@
+// Stream production with retention and resend; see Producer.h for the protocol.
+#include "arches/transport/Producer.h"
+
+#include <spdlog/spdlog.h>
+
+#include "arches/transport/Envelope.h"
+#include "arches/transport/ShutdownSignal.h"
+
+namespace arches::transport {
+
+using Clock = std::chrono::steady_clock;
+using std::chrono::milliseconds;
+
+Producer::Producer(zmq::context_t& context, ProducerOptions options)
+    : options_(std::move(options)),
+      work_(makeSocket(context, zmq::socket_type::push, options_.sockets)),
+      control_(makeSocket(context, zmq::socket_type::dealer, options_.sockets)) {
+  if (options_.stream_id.empty()) throw std::invalid_argument("a producer needs a non-empty stream id");
+  if (options_.heartbeat <= milliseconds(0))
+    throw std::invalid_argument("heartbeat interval must be positive, got " +
+                                std::to_string(options_.heartbeat.count()) + " ms");
+  // Control messages are tiny and re-sent on a timer, so a deep queue only delays them.
+  control_.set(zmq::sockopt::sndhwm, 64);
+  control_.set(zmq::sockopt::rcvhwm, 64);
+  bindSocket(work_, options_.work_endpoint);
+  connectSocket(control_, options_.control_endpoint);
+  sendStartOrHeartbeat();
+}
+
+Producer::~Producer() = default;
+
+void Producer::sendControl(const v1::Envelope& envelope) {
+  // Never block on the store: if it is down the message is dropped and re-sent on the timer.
+  try {
+    (void)control_.send(encode(envelope), zmq::send_flags::dontwait);
+  } catch (const zmq::error_t& e) {
+    if (!isInterrupted(e)) throw;
+  }
+  last_control_ = Clock::now();
+}
+
+void Producer::sendStartOrHeartbeat() {
+  v1::Envelope envelope;
+  if (ending_) {
+    auto* end = envelope.mutable_end();
+    end->set_stream_id(options_.stream_id);
+    end->set_expected_items(next_item_);
+  } else if (!acknowledged_) {
+    auto* start = envelope.mutable_start();
+    start->set_stream_id(options_.stream_id);
+    start->set_kind(options_.kind);
+    *start->mutable_request() = options_.request;
+    start->set_producer(options_.producer_name);
+    start->set_description(options_.description);
+  } else {
+    auto* beat = envelope.mutable_heartbeat();
+    beat->set_stream_id(options_.stream_id);
+    beat->set_items_sent(next_item_);
+  }
+  sendControl(envelope);
+}
+
+void Producer::handleStatus(const v1::StreamStatus& status) {
+  if (status.stream_id() != options_.stream_id) {
+    rejections_.record("control", RejectedMessage("unexpected", "status for stream '" + status.stream_id() +
+                                                                    "', this is '" + options_.stream_id + "'"));
+    return;
+  }
+  if (status.contiguous() > next_item_) {
+    rejections_.record("control", RejectedMessage("inconsistent", "store reports " +
+                                                                      std::to_string(status.contiguous()) +
+                                                                      " contiguous items of " +
+                                                                      std::to_string(next_item_) + " sent"));
+    return;
+  }
+  acknowledged_ = true;
+  analysis_id_ = status.analysis_id();
+  // Everything below the watermark is durable in the store: no need to keep it.
+  retained_.erase(retained_.begin(), retained_.lower_bound(status.contiguous()));
+  for (const std::uint64_t item : status.resend()) {
+    if (retained_.count(item)) resend_queue_[item] = true;
+    else if (item >= next_item_)
+      rejections_.record("control", RejectedMessage("inconsistent", "resend of item " + std::to_string(item) +
+                                                                        " which was never sent"));
+  }
+  if (status.complete() && ending_ && status.committed() == next_item_) complete_ = true;
+}
+
+void Producer::serviceControl(milliseconds wait) {
+  zmq::pollitem_t items[] = {{control_.handle(), 0, ZMQ_POLLIN, 0}};
+  try {
+    zmq::poll(items, 1, wait);
+  } catch (const zmq::error_t& e) {
+    if (!isInterrupted(e)) throw;
+    return;
+  }
+  while (items[0].revents & ZMQ_POLLIN) {
+    zmq::message_t frame;
+    if (!control_.recv(frame, zmq::recv_flags::dontwait)) break;
+    try {
+      const v1::Envelope envelope = decode(frame, options_.sockets.max_message_bytes, v1::Envelope::kStatus);
+      handleStatus(envelope.status());
+    } catch (const RejectedMessage& why) {
+      rejections_.record("control", why);
+    }
+  }
+  if (Clock::now() - last_control_ >= options_.heartbeat) sendStartOrHeartbeat();
+}
+
+zmq::message_t Producer::workFrame(std::uint64_t item, const std::string& bytes) const {
+  v1::Envelope envelope;
+  auto* work = envelope.mutable_work();
+  work->set_stream_id(options_.stream_id);
+  work->set_item(item);
+  work->set_configuration(bytes);
+  work->set_kind(options_.kind);
+  *work->mutable_request() = options_.request;
+  return encode(envelope);
+}
+
+// Waits until a worker can take the frame, serving the control channel meanwhile.
+// Returns false if the deadline passed or (when interruptible) a signal arrived first.
+bool Producer::pushWork(zmq::message_t frame, Clock::time_point deadline, bool interruptible) {
+  const auto waiting_since = Clock::now();
+  bool warned = false;
+  for (;;) {
+    zmq::pollitem_t items[] = {{work_.handle(), 0, ZMQ_POLLOUT, 0}};
+    try {
+      zmq::poll(items, 1, milliseconds(50));
+    } catch (const zmq::error_t& e) {
+      if (!isInterrupted(e)) throw;
+    }
+    if (items[0].revents & ZMQ_POLLOUT) {
+      zmq::message_t copy;
+      copy.copy(frame);
+      try {
+        if (work_.send(copy, zmq::send_flags::dontwait)) return true;
+      } catch (const zmq::error_t& e) {
+        if (!isInterrupted(e)) throw;
+      }
+    }
+    if (interruptible && ShutdownSignal::requested()) return false;
+    if (Clock::now() >= deadline) return false;
+    if (!warned && Clock::now() - waiting_since > std::chrono::seconds(10)) {
+      spdlog::info("[producer] waiting for an analyzer worker on {}", options_.work_endpoint);
+      warned = true;
+    }
+    serviceControl(milliseconds(0));
+  }
+}
+
+std::uint64_t Producer::send(std::string configuration_bytes) {
+  if (ending_) throw std::logic_error("Producer::send after finish() on stream " + options_.stream_id);
+  const std::uint64_t item = next_item_;
+  zmq::message_t frame = workFrame(item, configuration_bytes);
+  if (!pushWork(std::move(frame), Clock::time_point::max(), true))
+    throw Interrupted("stream " + options_.stream_id + " interrupted before item " + std::to_string(item));
+  retained_.emplace(item, std::move(configuration_bytes));
+  ++next_item_;
+  serviceControl(milliseconds(0));
+  // Resends requested mid-run go out between fresh items.
+  while (!resend_queue_.empty()) {
+    const auto it = resend_queue_.begin();
+    const auto kept = retained_.find(it->first);
+    if (kept != retained_.end() && pushWork(workFrame(kept->first, kept->second), Clock::time_point::max(), true))
+      ++resent_;
+    resend_queue_.erase(it);
+    if (ShutdownSignal::requested()) break;
+  }
+  return item;
+}
+
+ProducerSummary Producer::finish() {
+  ending_ = true;
+  sendStartOrHeartbeat();
+  const auto started = Clock::now();
+  auto deadline_for = [&]() {
+    if (ShutdownSignal::requested()) return started + options_.shutdown_grace;
+    if (options_.completion_timeout.count() == 0) return Clock::time_point::max();
+    return started + options_.completion_timeout;
+  };
+  while (!complete_ && Clock::now() < deadline_for()) {
+    serviceControl(milliseconds(50));
+    while (!resend_queue_.empty() && !complete_) {
+      const auto it = resend_queue_.begin();
+      const auto kept = retained_.find(it->first);
+      if (kept != retained_.end() && pushWork(workFrame(kept->first, kept->second), deadline_for(), false))
+        ++resent_;
+      resend_queue_.erase(it);
+      if (Clock::now() >= deadline_for()) break;
+    }
+  }
+  ProducerSummary summary;
+  summary.items = next_item_;
+  summary.resent = resent_;
+  summary.analysis_id = analysis_id_;
+  summary.complete = complete_;
+  summary.rejected = rejections_.total();
+  if (!complete_)
+    spdlog::warn("[producer] stream {} not confirmed by the store: {} items, {} still unconfirmed",
+                 options_.stream_id, next_item_, retained_.size());
+  return summary;
+}
+
+}  // namespace arches::transport
