@@ -1,0 +1,11 @@
+# Generator: exact drop-and-roll geometry, the sequential deposit, and the arches-generator tool.
+file(GLOB ARCHES_GENERATOR_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(arches_generator STATIC ${ARCHES_GENERATOR_SOURCES})
+target_include_directories(arches_generator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(arches_generator PUBLIC Eigen3::Eigen arches_schema PRIVATE arches_warnings)
+target_compile_definitions(arches_generator PRIVATE ARCHES_VERSION="${ARCHES_VERSION_STRING}")
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
+  add_executable(arches-generator main.cpp)
+  target_link_libraries(arches-generator PRIVATE arches_generator CLI11::CLI11 spdlog::spdlog arches_warnings)
+endif()

@@ -1,0 +1,75 @@
+// Cell list for neighbour search: cells at least σ wide, periodic in x and y, and a column
+// grid in z that grows upward on demand (layer k holds 0 <= z - kσ' < σ'; z < 0 goes to layer 0).
+//
+// Usage: CellList cells(packing.box(), packing.sigma()); cells.insert(id, p) for every sphere;
+// cells.move(id, p) after a sphere moves (O(1) when it stays in its cell); cells.remove(id).
+// forEachNear(p, r, f) calls f(id) for a superset of the ids within distance r of p (callers
+// test the true distance with Packing::minimumImage); forEachInLayer(k, p, r, f) does the same
+// restricted to one z layer, which lets a falling sphere scan downward and stop early.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <vector>
+
+#include "arches/generator/Packing.h"
+
+namespace arches::generator {
+
+class CellList {
+ public:
+  // min_cell >= σ is the smallest allowed cell side (x, y, z).
+  CellList(Box box, double min_cell);
+
+  void insert(int id, const Vec3& p);
+  void remove(int id);
+  void move(int id, const Vec3& p);
+  bool contains(int id) const;
+  std::size_t size() const { return count_; }
+
+  int layerOf(double z) const;
+  int layerCount() const { return static_cast<int>(layers_); }
+  double layerHeight() const { return cz_; }
+
+  template <class F>
+  void forEachInLayer(int layer, const Vec3& p, double radius, F&& f) const {
+    if (layer < 0 || layer >= static_cast<int>(layers_)) return;
+    int ix[kMaxSpan], iy[kMaxSpan];
+    const int nxs = columnRange(p.x(), radius, cx_, nx_, ix);
+    const int nys = columnRange(p.y(), radius, cy_, ny_, iy);
+    for (int b = 0; b < nys; ++b)
+      for (int a = 0; a < nxs; ++a)
+        for (int id : cells_[cellIndex(ix[a], iy[b], layer)]) f(id);
+  }
+
+  template <class F>
+  void forEachNear(const Vec3& p, double radius, F&& f) const {
+    if (layers_ == 0) return;
+    const int lo = std::max(0, layerOf(p.z() - radius));
+    const int hi = std::min(static_cast<int>(layers_) - 1, layerOf(p.z() + radius));
+    for (int k = lo; k <= hi; ++k) forEachInLayer(k, p, radius, f);
+  }
+
+ private:
+  static constexpr int kMaxSpan = 64;
+  // Distinct periodic column indices covering [x - r, x + r]; returns how many.
+  static int columnRange(double x, double r, double width, int n, int* out);
+  std::size_t cellIndex(int ix, int iy, int layer) const {
+    return (static_cast<std::size_t>(layer) * static_cast<std::size_t>(ny_) + static_cast<std::size_t>(iy)) *
+               static_cast<std::size_t>(nx_) + static_cast<std::size_t>(ix);
+  }
+  std::size_t cellOf(const Vec3& p);
+
+  Box box_;
+  int nx_, ny_;
+  double cx_, cy_, cz_;
+  std::size_t layers_ = 0;
+  std::size_t count_ = 0;
+  std::vector<std::vector<int>> cells_;
+  // Where each id sits: its cell and its slot inside the cell (for O(1) removal).
+  std::vector<long long> cell_of_;
+  std::vector<int> slot_of_;
+};
+
+}  // namespace arches::generator

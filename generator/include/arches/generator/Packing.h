@@ -1,0 +1,73 @@
+// The state every generator stage works on: a periodic-in-(x, y) box, σ, and sphere centres.
+// Base spheres come first (ids 0 .. n_base-1, frozen), mobile spheres follow.
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace arches::generator {
+
+using Vec3 = Eigen::Vector3d;
+
+// A geometric parameter that cannot describe a valid packing (names the value).
+struct InvalidGeometry : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
+
+// Support/contact slot that is the flat floor z = 0 (same value as arches::kFloorId).
+inline constexpr int kFloor = -1;
+// Support slot of a sphere that is not stabilised (same value as arches::kUnstableId).
+inline constexpr int kUnstable = -2;
+
+// Lx × Ly, periodic in x and y, open upward; the floor is the plane z = 0.
+struct Box {
+  double lx = 6.0;
+  double ly = 6.0;
+};
+
+class Packing {
+ public:
+  // Throws InvalidGeometry unless σ > 0 and both box sides are at least 2σ (below that a
+  // sphere could touch two periodic images of one neighbour, which minimum image cannot express).
+  Packing(Box box, double sigma);
+
+  const Box& box() const { return box_; }
+  double sigma() const { return sigma_; }
+
+  std::size_t size() const { return positions_.size(); }
+  std::size_t baseCount() const { return n_base_; }
+  std::size_t mobileCount() const { return positions_.size() - n_base_; }
+  bool isBase(int id) const { return id >= 0 && static_cast<std::size_t>(id) < n_base_; }
+
+  const Vec3& position(int id) const { return positions_[static_cast<std::size_t>(id)]; }
+  const std::vector<Vec3>& positions() const { return positions_; }
+
+  // Base spheres may only be added before the first mobile sphere (ids stay contiguous).
+  int addBase(const Vec3& p);
+  int addMobile(const Vec3& p);
+  // Stores p wrapped into [0, lx) × [0, ly).
+  void setPosition(int id, const Vec3& p);
+
+  // Shortest periodic representative of a displacement (z untouched).
+  Vec3 minimumImage(Vec3 d) const {
+    d.x() -= box_.lx * std::nearbyint(d.x() / box_.lx);
+    d.y() -= box_.ly * std::nearbyint(d.y() / box_.ly);
+    return d;
+  }
+  // The periodic image of q nearest to p.
+  Vec3 imageNear(const Vec3& q, const Vec3& p) const { return p + minimumImage(q - p); }
+  Vec3 wrap(Vec3 p) const;
+
+ private:
+  Box box_;
+  double sigma_;
+  std::size_t n_base_ = 0;
+  std::vector<Vec3> positions_;
+};
+
+}  // namespace arches::generator

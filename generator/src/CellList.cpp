@@ -1,0 +1,103 @@
+// CellList: periodic column grid with a z extent that grows as spheres are inserted higher.
+#include "arches/generator/CellList.h"
+
+#include <stdexcept>
+#include <string>
+
+namespace arches::generator {
+
+CellList::CellList(Box box, double min_cell) : box_(box) {
+  if (!(std::isfinite(min_cell) && min_cell > 0))
+    throw InvalidGeometry("cell list: minimum cell side " + std::to_string(min_cell) + " must be positive");
+  if (!(box.lx >= min_cell && box.ly >= min_cell))
+    throw InvalidGeometry("cell list: box " + std::to_string(box.lx) + " × " + std::to_string(box.ly) +
+                          " is smaller than one cell of side " + std::to_string(min_cell));
+  nx_ = std::max(1, static_cast<int>(std::floor(box.lx / min_cell)));
+  ny_ = std::max(1, static_cast<int>(std::floor(box.ly / min_cell)));
+  cx_ = box.lx / nx_;
+  cy_ = box.ly / ny_;
+  cz_ = min_cell;
+}
+
+int CellList::layerOf(double z) const {
+  if (!(z > 0)) return 0;
+  const double k = std::floor(z / cz_);
+  // Far above anything stored, the exact index is irrelevant; keep it representable.
+  return k > 1e9 ? 1000000000 : static_cast<int>(k);
+}
+
+int CellList::columnRange(double x, double r, double width, int n, int* out) {
+  const long long lo = static_cast<long long>(std::floor((x - r) / width));
+  const long long hi = static_cast<long long>(std::floor((x + r) / width));
+  if (hi - lo + 1 >= n) {
+    if (n > kMaxSpan) throw std::invalid_argument("cell list: search radius " + std::to_string(r) + " spans more than " + std::to_string(kMaxSpan) + " cells");
+    for (int i = 0; i < n; ++i) out[i] = i;
+    return n;
+  }
+  if (hi - lo + 1 > kMaxSpan) throw std::invalid_argument("cell list: search radius " + std::to_string(r) + " spans more than " + std::to_string(kMaxSpan) + " cells");
+  int m = 0;
+  for (long long i = lo; i <= hi; ++i) {
+    long long w = i % n;
+    if (w < 0) w += n;
+    out[m++] = static_cast<int>(w);
+  }
+  return m;
+}
+
+std::size_t CellList::cellOf(const Vec3& p) {
+  const int layer = layerOf(p.z());
+  if (static_cast<std::size_t>(layer) >= layers_) {
+    layers_ = static_cast<std::size_t>(layer) + 1;
+    cells_.resize(layers_ * static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_));
+  }
+  auto column = [](double x, double width, int n) {
+    long long i = static_cast<long long>(std::floor(x / width)) % n;
+    if (i < 0) i += n;
+    return static_cast<int>(i);
+  };
+  return cellIndex(column(p.x(), cx_, nx_), column(p.y(), cy_, ny_), layer);
+}
+
+bool CellList::contains(int id) const {
+  return id >= 0 && static_cast<std::size_t>(id) < cell_of_.size() && cell_of_[static_cast<std::size_t>(id)] >= 0;
+}
+
+void CellList::insert(int id, const Vec3& p) {
+  if (id < 0) throw std::invalid_argument("cell list: negative sphere id " + std::to_string(id));
+  if (contains(id)) throw std::invalid_argument("cell list: sphere " + std::to_string(id) + " is already stored");
+  if (!p.allFinite()) throw InvalidGeometry("cell list: sphere " + std::to_string(id) + " has a non-finite position");
+  const auto uid = static_cast<std::size_t>(id);
+  if (uid >= cell_of_.size()) {
+    cell_of_.resize(uid + 1, -1);
+    slot_of_.resize(uid + 1, -1);
+  }
+  const std::size_t cell = cellOf(p);
+  cell_of_[uid] = static_cast<long long>(cell);
+  slot_of_[uid] = static_cast<int>(cells_[cell].size());
+  cells_[cell].push_back(id);
+  ++count_;
+}
+
+void CellList::remove(int id) {
+  if (!contains(id)) throw std::invalid_argument("cell list: sphere " + std::to_string(id) + " is not stored");
+  const auto uid = static_cast<std::size_t>(id);
+  auto& cell = cells_[static_cast<std::size_t>(cell_of_[uid])];
+  const int slot = slot_of_[uid];
+  const int last = cell.back();
+  cell[static_cast<std::size_t>(slot)] = last;
+  slot_of_[static_cast<std::size_t>(last)] = slot;
+  cell.pop_back();
+  cell_of_[uid] = -1;
+  slot_of_[uid] = -1;
+  --count_;
+}
+
+void CellList::move(int id, const Vec3& p) {
+  if (!contains(id)) throw std::invalid_argument("cell list: sphere " + std::to_string(id) + " is not stored");
+  if (!p.allFinite()) throw InvalidGeometry("cell list: sphere " + std::to_string(id) + " moved to a non-finite position");
+  if (static_cast<long long>(cellOf(p)) == cell_of_[static_cast<std::size_t>(id)]) return;
+  remove(id);
+  insert(id, p);
+}
+
+}  // namespace arches::generator
