@@ -1,0 +1,19 @@
+# The bridge analyzer: a socket-free library (arches_analyzer) and the arches-analyzer executable.
+add_library(arches_analyzer STATIC
+  src/SupportGraph.cpp
+  src/BridgeFinder.cpp
+  src/PeriodicUnwrapper.cpp
+  src/MainAxis.cpp
+  src/BridgeDescriptors.cpp
+  src/ConfigurationStatistics.cpp
+  src/Analyzer.cpp)
+target_include_directories(arches_analyzer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(arches_analyzer PUBLIC arches_schema Eigen3::Eigen PRIVATE arches_warnings)
+
+# Subcommands live in cli/, one file each, so a `worker` subcommand can be added beside `analyze`.
+add_library(arches_analyzer_cli STATIC cli/AnalyzeCommand.cpp)
+target_include_directories(arches_analyzer_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+target_link_libraries(arches_analyzer_cli PUBLIC arches_analyzer CLI11::CLI11 spdlog::spdlog PRIVATE arches_warnings)
+
+add_executable(arches-analyzer main.cpp)
+target_link_libraries(arches-analyzer PRIVATE arches_analyzer_cli arches_warnings)
