@@ -5,6 +5,7 @@ add_library(arches_transport STATIC
   src/Envelope.cpp
   src/Producer.cpp
   src/Rejections.cpp
+  src/RequestSpec.cpp
   src/ShutdownSignal.cpp
   src/Sockets.cpp)
 target_include_directories(arches_transport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -73,7 +73,8 @@ void Producer::handleStatus(const v1::StreamStatus& status) {
                                                                       std::to_string(next_item_) + " sent"));
     return;
   }
-  acknowledged_ = true;
+  // Analysis 0: the store has not heard of this stream (its StreamStart was lost).
+  acknowledged_ = status.analysis_id() != 0;
   analysis_id_ = status.analysis_id();
   // Everything below the watermark is durable in the store: no need to keep it.
   retained_.erase(retained_.begin(), retained_.lower_bound(status.contiguous()));

@@ -1,0 +1,20 @@
+# arches_store: the SQLite store (schema, writer, stream tracking, replay selection, exports)
+# and its service loop; arches-store is the executable (serve, replay, export, summary).
+add_library(arches_store STATIC
+  src/Exporter.cpp
+  src/ReplaySelection.cpp
+  src/ResultCheck.cpp
+  src/Schema.cpp
+  src/Sqlite.cpp
+  src/SqliteWriter.cpp
+  src/StoreService.cpp
+  src/StoreSummary.cpp
+  src/StreamTracker.cpp)
+target_include_directories(arches_store PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(arches_store
+  PUBLIC arches_schema arches_transport
+  PRIVATE SQLite::SQLite3 spdlog::spdlog arches_warnings)
+
+add_executable(arches-store main.cpp)
+target_link_libraries(arches-store PRIVATE arches_store CLI11::CLI11 spdlog::spdlog arches_warnings)
+target_compile_definitions(arches-store PRIVATE ARCHES_VERSION="${ARCHES_VERSION_STRING}")

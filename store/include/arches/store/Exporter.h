@@ -1,0 +1,32 @@
+// Exports one stored configuration with its bridge labels in formats OVITO opens: a LAMMPS
+// text dump (columns id type x y z radius bridge) and extended XYZ (Lattice, pbc="T T F").
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "arches/store/Sqlite.h"
+#include "arches/v1/configuration.pb.h"
+
+namespace arches::store {
+
+struct ExportData {
+  v1::Configuration config;
+  std::int64_t analysis_id = 0;        // 0: no analysis stored, every bridge label is -1
+  std::vector<std::int64_t> bridge;    // per sphere (mobile then base); -1 for base spheres
+};
+
+// Loads (run, sequence) and the bridge labels of `analysis_id`, or of the configuration's
+// first analysis when none is given. Throws StoreError naming what is missing.
+ExportData loadForExport(Database& db, const std::string& run_id, std::uint64_t sequence,
+                         std::optional<std::int64_t> analysis_id = std::nullopt);
+
+// type 1 = mobile, 2 = base; ids are 1-based (LAMMPS convention) = sphere id + 1.
+void writeLammpsDump(std::ostream& out, const ExportData& data);
+// species M (mobile) and B (base); Properties=species:S:1:pos:R:3:radius:R:1:bridge:I:1:fixed:I:1
+void writeExtendedXyz(std::ostream& out, const ExportData& data);
+
+}  // namespace arches::store

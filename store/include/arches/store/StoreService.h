@@ -1,0 +1,87 @@
+// The store process: binds a PULL socket for analysed results and a ROUTER socket for the
+// producers' control messages, writes results in batches (one transaction per batch, bounded
+// by count and age), tracks every stream, asks producers to re-send what is missing, and
+// flushes what it received on SIGINT/SIGTERM.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <zmq.hpp>
+
+#include "arches/store/Sqlite.h"
+#include "arches/store/SqliteWriter.h"
+#include "arches/store/StreamTracker.h"
+#include "arches/transport/Endpoints.h"
+#include "arches/transport/Rejections.h"
+#include "arches/transport/Sockets.h"
+#include "arches/v1/pipeline.pb.h"
+
+namespace arches::store {
+
+struct StoreOptions {
+  std::string database_path = "data/arches.db";
+  std::string result_endpoint = transport::kDefaultResultEndpoint;
+  std::string control_endpoint = transport::kDefaultControlEndpoint;
+  transport::SocketOptions sockets{16, 64};
+  std::size_t batch_max_items = 64;
+  std::chrono::milliseconds batch_max_age{250};
+  std::chrono::milliseconds resend_after{2000};  // quiet time before asking for missing items
+  std::size_t resend_max = 1024;
+  std::uint64_t exit_after_streams = 0;          // 0: serve until a signal
+  std::chrono::milliseconds stats_interval{10000};
+};
+
+struct StoreStats {
+  std::uint64_t received = 0;
+  std::uint64_t stored = 0;
+  std::uint64_t duplicates = 0;
+  std::uint64_t rejected = 0;
+  std::uint64_t resend_requests = 0;
+  std::uint64_t streams_completed = 0;
+  std::uint64_t batches = 0;
+  std::uint64_t bridges = 0;
+};
+
+class StoreService {
+ public:
+  StoreService(zmq::context_t& context, StoreOptions options);
+  ~StoreService();
+  // Serves until ShutdownSignal::requested() or exit_after_streams streams are complete.
+  StoreStats run();
+  const transport::Rejections& rejections() const { return rejections_; }
+
+ private:
+  struct Pending {
+    v1::AnalysedResult result;
+    v1::Configuration config;
+  };
+  void receiveResults();
+  void receiveControl();
+  void handleControl(const std::string& route, const v1::Envelope& envelope);
+  void flush();
+  void checkStreams();
+  StreamTracker& tracker(const std::string& stream_id, v1::StreamKind kind, const v1::AnalysisRequest& request,
+                         const std::string& producer = {}, const std::string& description = {});
+  void sendStatus(const std::string& stream_id, StreamTracker& t, const std::vector<std::uint64_t>& resend);
+  void completeIfDone(const std::string& stream_id, StreamTracker& t);
+
+  StoreOptions options_;
+  Database db_;
+  SqliteWriter writer_;
+  zmq::socket_t results_;
+  zmq::socket_t control_;
+  transport::Rejections rejections_{"store"};
+  std::map<std::string, std::unique_ptr<StreamTracker>> streams_;
+  std::vector<Pending> pending_;
+  StreamTracker::Clock::time_point batch_started_{};
+  std::set<std::string> completed_;
+  StoreStats stats_;
+};
+
+}  // namespace arches::store

@@ -1,0 +1,174 @@
+// arches-store: the pipeline's SQLite store. `serve` receives analysed results; `replay` sends
+// stored configurations back to analyzer workers under a new analysis id; `export` writes a
+// configuration for OVITO; `summary` prints what the database holds.
+#include <fstream>
+#include <iostream>
+#include <random>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include "arches/store/Exporter.h"
+#include "arches/store/ReplaySelection.h"
+#include "arches/store/StoreService.h"
+#include "arches/store/StoreSummary.h"
+#include "arches/transport/Producer.h"
+#include "arches/transport/RequestSpec.h"
+#include "arches/transport/ShutdownSignal.h"
+
+namespace {
+
+using namespace arches;
+
+int serve(store::StoreOptions options) {
+  transport::ShutdownSignal::install();
+  zmq::context_t context(1);
+  store::StoreService service(context, std::move(options));
+  service.run();
+  // A signal is the ordinary way to stop a store, so it is not a failure.
+  return 0;
+}
+
+struct ReplayArgs {
+  std::string db = "data/arches.db";
+  std::string cycles;
+  std::string request = "all";
+  transport::ProducerOptions producer;
+  store::ReplaySelection selection;
+  std::string run;
+  double timeout_s = 600;
+};
+
+int replay(ReplayArgs& args) {
+  transport::ShutdownSignal::install();
+  if (!args.run.empty()) args.selection.run_id = args.run;
+  if (!args.cycles.empty()) store::parseCycleRange(args.cycles, args.selection);
+  store::Database db(args.db, store::Database::Mode::ReadOnly);
+  auto& p = args.producer;
+  if (p.stream_id.empty()) {
+    std::random_device rd;
+    p.stream_id = "replay-" + std::to_string(std::time(nullptr)) + "-" + std::to_string(::getpid()) + "-" +
+                  std::to_string(rd() % 100000);
+  }
+  p.kind = v1::STREAM_KIND_REPLAY;
+  p.request = transport::parseRequestSpec(args.request);
+  p.producer_name = std::string("arches-store replay ") + ARCHES_VERSION;
+  p.description = "replay of " + args.selection.describe() + " from " + args.db;
+  p.completion_timeout = std::chrono::milliseconds(static_cast<std::int64_t>(args.timeout_s * 1000));
+  zmq::context_t context(1);
+  transport::Producer producer(context, p);
+  spdlog::info("[replay] stream {}: {} on {}", p.stream_id, p.description, p.work_endpoint);
+  try {
+    store::forEachSelected(db, args.selection, [&](const store::StoredConfiguration& c) { producer.send(c.raw); });
+  } catch (const transport::Interrupted& e) {
+    spdlog::warn("[replay] {}", e.what());
+  }
+  const transport::ProducerSummary summary = producer.finish();
+  if (summary.items == 0) spdlog::warn("[replay] the selection matched no configuration");
+  std::cout << "replay " << p.stream_id << ": " << summary.items << " configurations, analysis_id "
+            << summary.analysis_id << (summary.complete ? ", complete" : ", NOT confirmed by the store") << ", "
+            << summary.resent << " re-sent\n";
+  return summary.complete ? 0 : 3;
+}
+
+struct ExportArgs {
+  std::string db = "data/arches.db";
+  std::string run;
+  std::uint64_t sequence = 0;
+  std::int64_t analysis = 0;
+  std::string format = "lammps";
+  std::string out;
+};
+
+int exportConfiguration(const ExportArgs& args) {
+  store::Database db(args.db, store::Database::Mode::ReadOnly);
+  const auto data = store::loadForExport(db, args.run, args.sequence,
+                                         args.analysis > 0 ? std::optional<std::int64_t>(args.analysis) : std::nullopt);
+  std::ofstream file;
+  if (!args.out.empty()) {
+    file.open(args.out);
+    if (!file) throw std::runtime_error("cannot write '" + args.out + "'");
+  }
+  std::ostream& out = args.out.empty() ? std::cout : file;
+  if (args.format == "lammps") store::writeLammpsDump(out, data);
+  else store::writeExtendedXyz(out, data);
+  if (!args.out.empty()) spdlog::info("[export] {}#{} (analysis {}) written to {}", args.run, args.sequence, data.analysis_id, args.out);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"arches-store: SQLite store, replay and export for the arches pipeline"};
+  app.set_version_flag("--version", std::string(ARCHES_VERSION));
+  app.require_subcommand(1);
+
+  store::StoreOptions serve_options;
+  std::size_t max_bytes = transport::kDefaultMaxMessageBytes;
+  std::int64_t batch_ms = 250, resend_ms = 2000;
+  auto* serve_cmd = app.add_subcommand("serve", "receive analysed results and store them");
+  serve_cmd->add_option("--db", serve_options.database_path, "SQLite database file")->capture_default_str();
+  serve_cmd->add_option("--results", serve_options.result_endpoint, "PULL endpoint to bind for worker results")->capture_default_str();
+  serve_cmd->add_option("--control", serve_options.control_endpoint, "ROUTER endpoint to bind for producers")->capture_default_str();
+  serve_cmd->add_option("--batch", serve_options.batch_max_items, "configurations per transaction at most")->capture_default_str();
+  serve_cmd->add_option("--batch-ms", batch_ms, "longest a received result waits for its transaction (ms)")->capture_default_str();
+  serve_cmd->add_option("--resend-after-ms", resend_ms, "quiet time before missing items are requested again (ms)")->capture_default_str();
+  serve_cmd->add_option("--exit-after-streams", serve_options.exit_after_streams, "exit once this many streams are complete (0: never)")->capture_default_str();
+  serve_cmd->add_option("--max-message-bytes", max_bytes, "largest frame accepted")->capture_default_str();
+  serve_cmd->add_option("--hwm", serve_options.sockets.receive_hwm, "receive high-water mark (messages)")->capture_default_str();
+
+  ReplayArgs replay_args;
+  std::size_t replay_max_bytes = transport::kDefaultMaxMessageBytes;
+  auto* replay_cmd = app.add_subcommand("replay", "send stored configurations to analyzer workers under a new analysis id");
+  replay_cmd->add_option("--db", replay_args.db, "SQLite database file")->capture_default_str();
+  replay_cmd->add_option("--run", replay_args.run, "only this run");
+  replay_cmd->add_option("--cycles", replay_args.cycles, "inclusive cycle range a:b (a: or :b open)");
+  replay_cmd->add_option("--where", replay_args.selection.where,
+                         "boolean SQL over the configuration_stats view, values as :p1, :p2 ...");
+  replay_cmd->add_option("--param", replay_args.selection.params, "value of :p1, :p2 ... (repeat)");
+  replay_cmd->add_option("--request", replay_args.request, "descriptor groups: all,states,bridges,geometry,tetrahedra,phi")->capture_default_str();
+  replay_cmd->add_option("--bind", replay_args.producer.work_endpoint, "PUSH endpoint to bind; workers connect")->capture_default_str();
+  replay_cmd->add_option("--control", replay_args.producer.control_endpoint, "the store's control endpoint")->capture_default_str();
+  replay_cmd->add_option("--stream-id", replay_args.producer.stream_id, "stream id (default: generated)");
+  replay_cmd->add_option("--timeout", replay_args.timeout_s, "seconds to wait for the store to confirm")->capture_default_str();
+  replay_cmd->add_option("--max-message-bytes", replay_max_bytes, "largest frame accepted")->capture_default_str();
+
+  ExportArgs export_args;
+  auto* export_cmd = app.add_subcommand("export", "write one configuration with its bridge labels for OVITO");
+  export_cmd->add_option("--db", export_args.db, "SQLite database file")->capture_default_str();
+  export_cmd->add_option("--run", export_args.run, "run id")->required();
+  export_cmd->add_option("--sequence", export_args.sequence, "sequence number in the run")->required();
+  export_cmd->add_option("--analysis", export_args.analysis, "analysis id (default: the first one)");
+  export_cmd->add_option("--format", export_args.format, "lammps or xyz")->check(CLI::IsMember({"lammps", "xyz"}))->capture_default_str();
+  export_cmd->add_option("-o,--out", export_args.out, "output file (default: stdout)");
+
+  std::string summary_db = "data/arches.db", summary_run;
+  auto* summary_cmd = app.add_subcommand("summary", "print runs, analyses and mean descriptors");
+  summary_cmd->add_option("--db", summary_db, "SQLite database file")->capture_default_str();
+  summary_cmd->add_option("--run", summary_run, "only this run");
+
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (*serve_cmd) {
+      serve_options.sockets.max_message_bytes = max_bytes;
+      serve_options.batch_max_age = std::chrono::milliseconds(batch_ms);
+      serve_options.resend_after = std::chrono::milliseconds(resend_ms);
+      return serve(std::move(serve_options));
+    }
+    if (*replay_cmd) {
+      replay_args.producer.sockets.max_message_bytes = replay_max_bytes;
+      return replay(replay_args);
+    }
+    if (*export_cmd) return exportConfiguration(export_args);
+    if (*summary_cmd) {
+      store::Database db(summary_db, store::Database::Mode::ReadOnly);
+      store::printSummary(std::cout, db, summary_run.empty() ? std::nullopt : std::optional<std::string>(summary_run));
+      return 0;
+    }
+  } catch (const std::exception& e) {
+    spdlog::error("[arches-store] {}", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,157 @@
+// Schema migrations. Only ever append a migration; never edit one that has shipped.
+#include "arches/store/Schema.h"
+
+namespace arches::store {
+
+const std::vector<Migration>& migrations() {
+  static const std::vector<Migration> list = {
+      {1, "runs, configurations, analyses, results, spheres and bridges", R"SQL(
+CREATE TABLE runs (
+  run_id            TEXT PRIMARY KEY,
+  generation_kind   TEXT NOT NULL,         -- 'sequential', 'shaken' or 'unspecified'
+  seed              INTEGER,
+  amplitude         REAL,
+  generator_version TEXT,
+  parameters        TEXT NOT NULL,         -- JSON object: GenerationInfo.parameters
+  box_lx            REAL NOT NULL,
+  box_ly            REAL NOT NULL,
+  periodic_x        INTEGER NOT NULL,
+  periodic_y        INTEGER NOT NULL,
+  diameter          REAL NOT NULL,
+  n_mobile          INTEGER NOT NULL,
+  n_base            INTEGER NOT NULL,
+  first_stored_at   TEXT NOT NULL
+);
+CREATE TABLE configurations (
+  config_id  INTEGER PRIMARY KEY,
+  run_id     TEXT NOT NULL REFERENCES runs(run_id),
+  sequence   INTEGER NOT NULL,
+  cycle      INTEGER NOT NULL,
+  n_mobile   INTEGER NOT NULL,
+  n_base     INTEGER NOT NULL,
+  n_contacts INTEGER NOT NULL,
+  raw        BLOB NOT NULL,                -- serialized arches.v1.Configuration, as produced
+  stored_at  TEXT NOT NULL,
+  UNIQUE (run_id, sequence)
+);
+CREATE TABLE analyses (
+  analysis_id      INTEGER PRIMARY KEY,
+  stream_id        TEXT NOT NULL UNIQUE,   -- the producer session that asked for it
+  kind             TEXT NOT NULL,          -- 'run' or 'replay'
+  analyzer_version TEXT,
+  request          TEXT NOT NULL,          -- JSON arches.v1.AnalysisRequest
+  producer         TEXT,
+  description      TEXT,
+  created_at       TEXT NOT NULL,
+  expected_items   INTEGER,                -- announced by the producer's StreamEnd
+  completed_at     TEXT                    -- set once every expected item is stored
+);
+CREATE TABLE configuration_results (
+  analysis_id     INTEGER NOT NULL REFERENCES analyses(analysis_id),
+  config_id       INTEGER NOT NULL REFERENCES configurations(config_id),
+  stream_item     INTEGER NOT NULL,
+  n_mobile        INTEGER NOT NULL,
+  n_unstabilised  INTEGER,
+  n_bridges       INTEGER,
+  phi_bulk        REAL,
+  slab_z_min      REAL,
+  slab_z_max      REAL,
+  z_mean_eq1      REAL,                    -- <Z> = 2 sum (3 - alpha/2) p(alpha)
+  z_mean_contacts REAL,                    -- 2 x distinct support contacts / stabilised spheres
+  p_alpha0 REAL, p_alpha1 REAL, p_alpha2 REAL, p_alpha3 REAL,
+  size_counts     TEXT,                    -- JSON array N(n); index 0 unused
+  worker          TEXT,
+  compute_seconds REAL,
+  stored_at       TEXT NOT NULL,
+  PRIMARY KEY (analysis_id, config_id),
+  UNIQUE (analysis_id, stream_item)
+) WITHOUT ROWID;
+CREATE TABLE spheres (
+  analysis_id  INTEGER NOT NULL,
+  config_id    INTEGER NOT NULL,
+  sphere_id    INTEGER NOT NULL,           -- mobile 0..N-1, base N..N+B-1
+  x REAL NOT NULL, y REAL NOT NULL, z REAL NOT NULL,
+  fixed        INTEGER NOT NULL,           -- 1 for base spheres
+  support0     INTEGER,                    -- sphere id, -1 floor, -2 unstable; NULL for base
+  support1     INTEGER,
+  support2     INTEGER,
+  alpha        INTEGER,                    -- 0..3; NULL if unstabilised, base, or not computed
+  bridge       INTEGER,                    -- bridge label in this configuration
+  tetra_volume REAL,                       -- NULL without three sphere supports
+  PRIMARY KEY (analysis_id, config_id, sphere_id),
+  FOREIGN KEY (analysis_id, config_id) REFERENCES configuration_results(analysis_id, config_id)
+) WITHOUT ROWID;
+CREATE TABLE bridges (
+  analysis_id  INTEGER NOT NULL,
+  config_id    INTEGER NOT NULL,
+  label        INTEGER NOT NULL,           -- 0-based, largest bridge first
+  size         INTEGER NOT NULL,
+  base_count   INTEGER NOT NULL,
+  members      TEXT NOT NULL,              -- JSON array of mobile sphere ids
+  base         TEXT NOT NULL,              -- JSON array of base particle ids (-1 = floor)
+  com_x REAL, com_y REAL, com_z REAL,
+  axis_x REAL, axis_y REAL, axis_z REAL,
+  theta        REAL,                       -- radians from the vertical
+  inertia      REAL,                       -- M, units sigma^2
+  sharpness    REAL,
+  string_like  INTEGER NOT NULL,
+  wraps        INTEGER NOT NULL,
+  axis_defined INTEGER NOT NULL,
+  PRIMARY KEY (analysis_id, config_id, label),
+  FOREIGN KEY (analysis_id, config_id) REFERENCES configuration_results(analysis_id, config_id)
+) WITHOUT ROWID;
+)SQL"},
+      {2, "views for plain-SQL questions and secondary indexes", R"SQL(
+CREATE INDEX configurations_by_cycle ON configurations(run_id, cycle);
+CREATE INDEX results_by_config ON configuration_results(config_id);
+CREATE VIEW configuration_stats AS
+  SELECT c.run_id, c.sequence, c.cycle, c.config_id, r.analysis_id, a.kind AS analysis_kind,
+         r.phi_bulk, r.z_mean_eq1, r.z_mean_contacts,
+         r.p_alpha0, r.p_alpha1, r.p_alpha2, r.p_alpha3,
+         r.n_unstabilised, r.n_bridges, r.n_mobile, r.size_counts
+  FROM configurations c
+  JOIN configuration_results r ON r.config_id = c.config_id
+  JOIN analyses a ON a.analysis_id = r.analysis_id;
+CREATE VIEW run_summary AS
+  SELECT c.run_id, r.analysis_id, COUNT(*) AS configurations,
+         AVG(r.phi_bulk) AS mean_phi_bulk, AVG(r.z_mean_eq1) AS mean_z_eq1,
+         AVG(r.z_mean_contacts) AS mean_z_contacts, SUM(r.n_bridges) AS bridges,
+         SUM(r.n_unstabilised) AS unstabilised
+  FROM configurations c JOIN configuration_results r ON r.config_id = c.config_id
+  GROUP BY c.run_id, r.analysis_id;
+)SQL"},
+  };
+  return list;
+}
+
+int latestSchemaVersion() { return migrations().back().version; }
+
+int currentSchemaVersion(Database& db) {
+  db.exec(
+      "CREATE TABLE IF NOT EXISTS schema_migrations (version INTEGER PRIMARY KEY, "
+      "description TEXT NOT NULL, applied_at TEXT NOT NULL)");
+  Statement max = db.prepare("SELECT COALESCE(MAX(version), 0) FROM schema_migrations");
+  max.step();
+  return static_cast<int>(max.columnInt(0));
+}
+
+int migrate(Database& db) {
+  int version = currentSchemaVersion(db);
+  if (version > latestSchemaVersion())
+    throw StoreError("database '" + db.path() + "' has schema version " + std::to_string(version) +
+                     ", newer than this store's " + std::to_string(latestSchemaVersion()));
+  for (const Migration& m : migrations()) {
+    if (m.version <= version) continue;
+    Transaction tx(db);
+    db.exec(m.sql);
+    Statement record = db.prepare(
+        "INSERT INTO schema_migrations(version, description, applied_at) "
+        "VALUES (?1, ?2, strftime('%Y-%m-%dT%H:%M:%fZ','now'))");
+    record.bind(1, static_cast<std::int64_t>(m.version)).bind(2, m.description).run();
+    tx.commit();
+    version = m.version;
+  }
+  return version;
+}
+
+}  // namespace arches::store

@@ -1,0 +1,253 @@
+// Row writers for runs, configurations, analyses, results, spheres and bridges.
+#include "arches/store/SqliteWriter.h"
+
+#include <chrono>
+#include <cmath>
+#include <ctime>
+
+#include "arches/schema/ConfigurationIO.h"
+#include "arches/store/Schema.h"
+
+namespace arches::store {
+
+namespace {
+
+const char* kindName(v1::StreamKind kind) {
+  return kind == v1::STREAM_KIND_REPLAY ? "replay" : "run";
+}
+
+const char* generationName(v1::GenerationKind kind) {
+  switch (kind) {
+    case v1::GENERATION_KIND_SEQUENTIAL: return "sequential";
+    case v1::GENERATION_KIND_SHAKEN: return "shaken";
+    default: return "unspecified";
+  }
+}
+
+template <class Range>
+std::string jsonArray(const Range& values) {
+  std::string out = "[";
+  bool first = true;
+  for (const auto v : values) {
+    if (!first) out += ',';
+    out += std::to_string(v);
+    first = false;
+  }
+  return out + "]";
+}
+
+std::int64_t i64(std::uint64_t v) { return static_cast<std::int64_t>(v); }
+
+}  // namespace
+
+std::string utcNow() {
+  const auto now = std::chrono::system_clock::now();
+  const std::time_t t = std::chrono::system_clock::to_time_t(now);
+  const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() % 1000;
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buffer[40];
+  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%S", &tm);
+  char out[48];
+  std::snprintf(out, sizeof out, "%s.%03dZ", buffer, static_cast<int>(ms));
+  return out;
+}
+
+SqliteWriter::SqliteWriter(Database& db) : db_(db) {
+  migrate(db_);
+  find_stream_ = db_.prepare(
+      "SELECT analysis_id, expected_items, completed_at IS NOT NULL, analyzer_version IS NOT NULL "
+      "FROM analyses WHERE stream_id = ?1");
+  insert_stream_ = db_.prepare(
+      "INSERT INTO analyses(stream_id, kind, request, producer, description, created_at) "
+      "VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
+  describe_stream_ = db_.prepare(
+      "UPDATE analyses SET producer = COALESCE(NULLIF(?2, ''), producer), "
+      "description = COALESCE(NULLIF(?3, ''), description) WHERE analysis_id = ?1");
+  set_version_ = db_.prepare("UPDATE analyses SET analyzer_version = ?2 WHERE analysis_id = ?1 AND analyzer_version IS NULL");
+  set_expected_ = db_.prepare("UPDATE analyses SET expected_items = ?2 WHERE analysis_id = ?1");
+  mark_complete_ = db_.prepare("UPDATE analyses SET completed_at = ?2 WHERE analysis_id = ?1 AND completed_at IS NULL");
+  stored_items_ = db_.prepare("SELECT stream_item FROM configuration_results WHERE analysis_id = ?1 ORDER BY stream_item");
+  insert_run_ = db_.prepare(
+      "INSERT OR IGNORE INTO runs(run_id, generation_kind, seed, amplitude, generator_version, parameters, "
+      "box_lx, box_ly, periodic_x, periodic_y, diameter, n_mobile, n_base, first_stored_at) "
+      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14)");
+  find_config_ = db_.prepare("SELECT config_id, raw FROM configurations WHERE run_id = ?1 AND sequence = ?2");
+  insert_config_ = db_.prepare(
+      "INSERT INTO configurations(run_id, sequence, cycle, n_mobile, n_base, n_contacts, raw, stored_at) "
+      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
+  result_exists_ = db_.prepare(
+      "SELECT 1 FROM configuration_results WHERE analysis_id = ?1 AND (config_id = ?2 OR stream_item = ?3)");
+  insert_result_ = db_.prepare(
+      "INSERT INTO configuration_results(analysis_id, config_id, stream_item, n_mobile, n_unstabilised, n_bridges, "
+      "phi_bulk, slab_z_min, slab_z_max, z_mean_eq1, z_mean_contacts, p_alpha0, p_alpha1, p_alpha2, p_alpha3, "
+      "size_counts, worker, compute_seconds, stored_at) "
+      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19)");
+  insert_sphere_ = db_.prepare(
+      "INSERT INTO spheres(analysis_id, config_id, sphere_id, x, y, z, fixed, support0, support1, support2, "
+      "alpha, bridge, tetra_volume) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13)");
+  insert_bridge_ = db_.prepare(
+      "INSERT INTO bridges(analysis_id, config_id, label, size, base_count, members, base, com_x, com_y, com_z, "
+      "axis_x, axis_y, axis_z, theta, inertia, sharpness, string_like, wraps, axis_defined) "
+      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19)");
+}
+
+std::optional<StreamRecord> SqliteWriter::findStream(const std::string& stream_id) {
+  find_stream_.bind(1, stream_id);
+  std::optional<StreamRecord> record;
+  if (find_stream_.step()) {
+    record.emplace();
+    record->analysis_id = find_stream_.columnInt(0);
+    if (!find_stream_.columnIsNull(1)) record->expected_items = static_cast<std::uint64_t>(find_stream_.columnInt(1));
+    record->complete = find_stream_.columnInt(2) != 0;
+    record->has_analyzer_version = find_stream_.columnInt(3) != 0;
+  }
+  find_stream_.reset();
+  return record;
+}
+
+StreamRecord SqliteWriter::ensureStream(const std::string& stream_id, v1::StreamKind kind,
+                                        const v1::AnalysisRequest& request, const std::string& producer,
+                                        const std::string& description) {
+  if (auto found = findStream(stream_id)) {
+    if (!producer.empty() || !description.empty()) describeStream(found->analysis_id, producer, description);
+    return *found;
+  }
+  insert_stream_.bind(1, stream_id).bind(2, kindName(kind)).bind(3, schema::toJson(request, false));
+  insert_stream_.bind(4, producer).bind(5, description).bind(6, utcNow());
+  insert_stream_.run();
+  StreamRecord record;
+  record.analysis_id = db_.lastInsertRowid();
+  return record;
+}
+
+void SqliteWriter::describeStream(std::int64_t analysis_id, const std::string& producer, const std::string& description) {
+  describe_stream_.bind(1, analysis_id).bind(2, producer).bind(3, description).run();
+}
+void SqliteWriter::setAnalyzerVersion(std::int64_t analysis_id, const std::string& version) {
+  set_version_.bind(1, analysis_id).bind(2, version).run();
+}
+void SqliteWriter::setExpected(std::int64_t analysis_id, std::uint64_t expected_items) {
+  set_expected_.bind(1, analysis_id).bind(2, i64(expected_items)).run();
+}
+void SqliteWriter::markComplete(std::int64_t analysis_id) {
+  mark_complete_.bind(1, analysis_id).bind(2, utcNow()).run();
+}
+
+std::vector<std::uint64_t> SqliteWriter::storedItems(std::int64_t analysis_id) {
+  std::vector<std::uint64_t> items;
+  stored_items_.bind(1, analysis_id);
+  while (stored_items_.step()) items.push_back(static_cast<std::uint64_t>(stored_items_.columnInt(0)));
+  stored_items_.reset();
+  return items;
+}
+
+std::int64_t SqliteWriter::configurationId(const v1::AnalysedResult& result, const v1::Configuration& config) {
+  find_config_.bind(1, config.run_id()).bind(2, i64(config.sequence()));
+  if (find_config_.step()) {
+    const std::int64_t id = find_config_.columnInt(0);
+    const bool same = find_config_.columnBlob(1) == result.configuration();
+    find_config_.reset();
+    // Two different packings under one (run, sequence) would silently mix data: refuse.
+    if (!same)
+      throw StoreError("configuration " + config.run_id() + "#" + std::to_string(config.sequence()) +
+                       " is already stored with different contents");
+    return id;
+  }
+  find_config_.reset();
+  const auto& g = config.generation();
+  insert_run_.bind(1, config.run_id()).bind(2, generationName(g.kind())).bind(3, i64(g.seed()));
+  insert_run_.bind(4, g.amplitude()).bind(5, g.generator_version());
+  std::string params;
+  {
+    // Emitted through the protobuf JSON printer for correct escaping of arbitrary strings.
+    v1::GenerationInfo only_params;
+    *only_params.mutable_parameters() = g.parameters();
+    const std::string json = schema::toJson(only_params, false);
+    const auto open = json.find('{', 1);
+    params = open == std::string::npos ? "{}" : json.substr(open, json.rfind('}') - open);
+  }
+  insert_run_.bind(6, params).bind(7, config.box().lx()).bind(8, config.box().ly());
+  insert_run_.bind(9, static_cast<std::int64_t>(config.box().periodic_x()));
+  insert_run_.bind(10, static_cast<std::int64_t>(config.box().periodic_y())).bind(11, config.diameter());
+  insert_run_.bind(12, static_cast<std::int64_t>(config.positions_size() / 3));
+  insert_run_.bind(13, static_cast<std::int64_t>(config.base_positions_size() / 3)).bind(14, utcNow());
+  insert_run_.run();
+  insert_config_.bind(1, config.run_id()).bind(2, i64(config.sequence())).bind(3, i64(config.cycle()));
+  insert_config_.bind(4, static_cast<std::int64_t>(config.positions_size() / 3));
+  insert_config_.bind(5, static_cast<std::int64_t>(config.base_positions_size() / 3));
+  insert_config_.bind(6, static_cast<std::int64_t>(config.contacts_size() / 2));
+  insert_config_.bindBlob(7, result.configuration().data(), result.configuration().size()).bind(8, utcNow());
+  insert_config_.run();
+  return db_.lastInsertRowid();
+}
+
+SqliteWriter::Outcome SqliteWriter::store(std::int64_t analysis_id, const v1::AnalysedResult& result,
+                                          const v1::Configuration& config) {
+  const std::int64_t config_id = configurationId(result, config);
+  result_exists_.bind(1, analysis_id).bind(2, config_id).bind(3, i64(result.item()));
+  const bool exists = result_exists_.step();
+  result_exists_.reset();
+  if (exists) {
+    ++counts_.duplicates;
+    return Outcome::Duplicate;
+  }
+  const v1::Analysis& a = result.analysis();
+  const std::int64_t n = config.positions_size() / 3;
+  const std::int64_t nb = config.base_positions_size() / 3;
+  const bool states = a.request().sphere_states() || a.p_alpha_size() == 4;
+  const bool with_bridges = a.request().bridges() || a.bridges_size() > 0;
+  Statement& r = insert_result_;
+  r.bind(1, analysis_id).bind(2, config_id).bind(3, i64(result.item())).bind(4, n);
+  if (states) r.bind(5, static_cast<std::int64_t>(a.n_unstabilised()));
+  if (with_bridges) r.bind(6, static_cast<std::int64_t>(a.n_bridges()));
+  if (a.request().packing_fraction()) r.bind(7, a.phi_bulk()).bind(8, a.slab_z_min()).bind(9, a.slab_z_max());
+  if (states) {
+    r.bind(10, a.z_mean_eq1()).bind(11, a.z_mean_contacts());
+    for (int k = 0; k < a.p_alpha_size(); ++k) r.bind(12 + k, a.p_alpha(k));
+  }
+  if (a.size_counts_size() > 0) r.bind(16, jsonArray(a.size_counts()));
+  r.bind(17, result.worker()).bind(18, a.compute_seconds()).bind(19, utcNow());
+  r.run();
+
+  for (std::int64_t i = 0; i < n + nb; ++i) {
+    Statement& s = insert_sphere_;
+    const bool fixed = i >= n;
+    const auto& pos = fixed ? config.base_positions() : config.positions();
+    const int k = static_cast<int>(fixed ? i - n : i);
+    s.bind(1, analysis_id).bind(2, config_id).bind(3, i).bind(4, pos[3 * k]).bind(5, pos[3 * k + 1]);
+    s.bind(6, pos[3 * k + 2]).bind(7, static_cast<std::int64_t>(fixed));
+    if (!fixed) {
+      for (int j = 0; j < 3; ++j) s.bind(8 + j, static_cast<std::int64_t>(config.supports(3 * k + j)));
+      if (a.sphere_alpha_size() == n && a.sphere_alpha(k) >= 0) s.bind(11, static_cast<std::int64_t>(a.sphere_alpha(k)));
+      if (a.sphere_bridge_size() == n) s.bind(12, static_cast<std::int64_t>(a.sphere_bridge(k)));
+      if (a.tetrahedron_volume_size() == n) s.bind(13, a.tetrahedron_volume(k));
+    }
+    s.run();
+  }
+  counts_.spheres += static_cast<std::uint64_t>(n + nb);
+
+  const bool geometry = a.request().bridge_geometry();
+  for (const v1::Bridge& b : a.bridges()) {
+    Statement& s = insert_bridge_;
+    s.bind(1, analysis_id).bind(2, config_id).bind(3, static_cast<std::int64_t>(b.label()));
+    s.bind(4, static_cast<std::int64_t>(b.size())).bind(5, static_cast<std::int64_t>(b.base_size()));
+    s.bind(6, jsonArray(b.members())).bind(7, jsonArray(b.base()));
+    if (geometry) {
+      s.bind(8, b.com_x()).bind(9, b.com_y()).bind(10, b.com_z());
+      if (b.axis_defined()) {
+        s.bind(11, b.axis_x()).bind(12, b.axis_y()).bind(13, b.axis_z()).bind(14, b.theta());
+        s.bind(15, b.inertia());
+        if (b.size() > 1) s.bind(16, b.sharpness());
+      }
+    }
+    s.bind(17, static_cast<std::int64_t>(b.string_like())).bind(18, static_cast<std::int64_t>(b.wraps()));
+    s.bind(19, static_cast<std::int64_t>(b.axis_defined()));
+    s.run();
+  }
+  counts_.bridges += static_cast<std::uint64_t>(a.bridges_size());
+  ++counts_.configurations;
+  return Outcome::Stored;
+}
+
+}  // namespace arches::store

@@ -1,0 +1,307 @@
+// The store's event loop; see StoreService.h.
+#include "arches/store/StoreService.h"
+
+#include <filesystem>
+
+#include <spdlog/spdlog.h>
+#include <zmq_addon.hpp>
+
+#include "arches/store/ResultCheck.h"
+#include "arches/store/Schema.h"
+#include "arches/transport/Envelope.h"
+#include "arches/transport/ShutdownSignal.h"
+
+namespace arches::store {
+
+using Clock = StreamTracker::Clock;
+using std::chrono::milliseconds;
+using transport::RejectedMessage;
+
+namespace {
+Database openDatabase(const std::string& path) {
+  const auto parent = std::filesystem::path(path).parent_path();
+  if (!parent.empty()) std::filesystem::create_directories(parent);
+  return Database(path);
+}
+}  // namespace
+
+StoreService::StoreService(zmq::context_t& context, StoreOptions options)
+    : options_(std::move(options)),
+      db_(openDatabase(options_.database_path)),
+      writer_(db_),
+      results_(transport::makeSocket(context, zmq::socket_type::pull, options_.sockets)),
+      control_(transport::makeSocket(context, zmq::socket_type::router, options_.sockets)) {
+  if (options_.batch_max_items == 0) throw std::invalid_argument("batch size must be at least 1");
+  control_.set(zmq::sockopt::sndhwm, 1000);
+  control_.set(zmq::sockopt::rcvhwm, 1000);
+  // The final "complete" status must reach the producer after the store decides to exit.
+  control_.set(zmq::sockopt::linger, 2000);
+  transport::bindSocket(results_, options_.result_endpoint);
+  transport::bindSocket(control_, options_.control_endpoint);
+  spdlog::info("[store] database {} (schema v{}), results on {}, control on {}", options_.database_path,
+               currentSchemaVersion(db_), options_.result_endpoint, options_.control_endpoint);
+}
+
+StoreService::~StoreService() = default;
+
+StreamTracker& StoreService::tracker(const std::string& stream_id, v1::StreamKind kind,
+                                     const v1::AnalysisRequest& request, const std::string& producer,
+                                     const std::string& description) {
+  auto it = streams_.find(stream_id);
+  if (it != streams_.end()) {
+    if (!producer.empty() || !description.empty())
+      writer_.describeStream(it->second->analysisId(), producer, description);
+    return *it->second;
+  }
+  // First time this process sees the stream: it may have been started before a restart.
+  const StreamRecord record = writer_.ensureStream(stream_id, kind, request, producer, description);
+  auto t = std::make_unique<StreamTracker>(record.analysis_id, Clock::now());
+  for (const std::uint64_t item : writer_.storedItems(record.analysis_id)) t->markStored(item, Clock::now());
+  if (record.expected_items) t->setExpected(*record.expected_items, Clock::now());
+  t->completion_recorded = record.complete;
+  t->version_recorded = record.has_analyzer_version;
+  if (t->stored() > 0)
+    spdlog::info("[store] resuming stream {} (analysis {}): {} items already stored", stream_id,
+                 record.analysis_id, t->stored());
+  return *streams_.emplace(stream_id, std::move(t)).first->second;
+}
+
+void StoreService::receiveResults() {
+  // Bounded per call so the control channel is never starved by a flood of results.
+  for (std::size_t n = 0; n < options_.batch_max_items; ++n) {
+    zmq::message_t frame;
+    try {
+      if (!results_.recv(frame, zmq::recv_flags::dontwait)) return;
+    } catch (const zmq::error_t& e) {
+      if (transport::isInterrupted(e)) return;
+      throw;
+    }
+    ++stats_.received;
+    try {
+      if (frame.more()) throw RejectedMessage("malformed", "multipart message on the results socket");
+      v1::Envelope envelope = transport::decode(frame, options_.sockets.max_message_bytes, v1::Envelope::kResult);
+      Pending p;
+      p.result = std::move(*envelope.mutable_result());
+      checkResult(p.result, p.config);
+      if (pending_.empty()) batch_started_ = Clock::now();
+      pending_.push_back(std::move(p));
+    } catch (const RejectedMessage& why) {
+      rejections_.record("results", why);
+      // Drain the rest of a multipart message so its parts are not read as messages.
+      while (frame.more() && results_.recv(frame, zmq::recv_flags::dontwait)) {
+      }
+    }
+  }
+}
+
+void StoreService::receiveControl() {
+  for (int n = 0; n < 100; ++n) {
+    std::vector<zmq::message_t> parts;
+    try {
+      if (!zmq::recv_multipart(control_, std::back_inserter(parts), zmq::recv_flags::dontwait)) return;
+    } catch (const zmq::error_t& e) {
+      if (transport::isInterrupted(e)) return;
+      throw;
+    }
+    try {
+      // ROUTER prepends the routing id; a DEALER peer sends exactly one frame.
+      if (parts.size() != 2)
+        throw RejectedMessage("malformed", std::to_string(parts.size() - 1) + " frames after the routing id, expected 1");
+      const v1::Envelope envelope = transport::decodeAny(parts[1], options_.sockets.max_message_bytes);
+      handleControl(parts[0].to_string(), envelope);
+    } catch (const RejectedMessage& why) {
+      rejections_.record("control", why);
+    }
+  }
+}
+
+void StoreService::handleControl(const std::string& route, const v1::Envelope& envelope) {
+  const auto now = Clock::now();
+  switch (envelope.body_case()) {
+    case v1::Envelope::kStart: {
+      const auto& s = envelope.start();
+      if (s.stream_id().empty()) throw RejectedMessage("inconsistent", "StreamStart with an empty stream_id");
+      StreamTracker& t = tracker(s.stream_id(), s.kind(), s.request(), s.producer(), s.description());
+      t.producer_route = route;
+      sendStatus(s.stream_id(), t, {});
+      return;
+    }
+    case v1::Envelope::kHeartbeat: {
+      const auto& h = envelope.heartbeat();
+      if (h.stream_id().empty()) throw RejectedMessage("inconsistent", "Heartbeat with an empty stream_id");
+      if (!streams_.count(h.stream_id()) && !writer_.findStream(h.stream_id())) {
+        // Unknown stream (its StreamStart was lost): analysis 0 tells the producer to re-send it.
+        v1::Envelope reply;
+        reply.mutable_status()->set_stream_id(h.stream_id());
+        (void)control_.send(zmq::buffer(route), zmq::send_flags::sndmore | zmq::send_flags::dontwait);
+        (void)control_.send(transport::encode(reply), zmq::send_flags::dontwait);
+        return;
+      }
+      StreamTracker& t = tracker(h.stream_id(), v1::STREAM_KIND_UNSPECIFIED, {});
+      t.producer_route = route;
+      sendStatus(h.stream_id(), t, {});
+      return;
+    }
+    case v1::Envelope::kEnd: {
+      const auto& e = envelope.end();
+      if (e.stream_id().empty()) throw RejectedMessage("inconsistent", "StreamEnd with an empty stream_id");
+      StreamTracker& t = tracker(e.stream_id(), v1::STREAM_KIND_UNSPECIFIED, {});
+      if (t.expected() && *t.expected() != e.expected_items())
+        throw RejectedMessage("inconsistent", "stream " + e.stream_id() + " announced " +
+                                                  std::to_string(e.expected_items()) + " items, earlier " +
+                                                  std::to_string(*t.expected()));
+      if (t.stored() > 0 && e.expected_items() < t.contiguous())
+        throw RejectedMessage("inconsistent", "stream " + e.stream_id() + " announced " +
+                                                  std::to_string(e.expected_items()) + " items but " +
+                                                  std::to_string(t.contiguous()) + " are stored");
+      t.producer_route = route;
+      if (!t.expected()) {
+        writer_.setExpected(t.analysisId(), e.expected_items());
+        spdlog::info("[store] stream {} (analysis {}) ends at {} items; {} stored", e.stream_id(), t.analysisId(),
+                     e.expected_items(), t.stored());
+      }
+      t.setExpected(e.expected_items(), now);
+      completeIfDone(e.stream_id(), t);
+      sendStatus(e.stream_id(), t, {});
+      return;
+    }
+    default:
+      throw RejectedMessage("unexpected", std::string("a ") + transport::bodyName(envelope.body_case()) +
+                                              " on the control socket");
+  }
+}
+
+void StoreService::sendStatus(const std::string& stream_id, StreamTracker& t, const std::vector<std::uint64_t>& resend) {
+  if (t.producer_route.empty()) return;
+  v1::Envelope reply;
+  auto* s = reply.mutable_status();
+  s->set_stream_id(stream_id);
+  s->set_analysis_id(static_cast<std::uint64_t>(t.analysisId()));
+  s->set_committed(t.stored());
+  s->set_contiguous(t.contiguous());
+  s->set_complete(t.complete());
+  for (const auto item : resend) s->add_resend(item);
+  try {
+    // A vanished producer's route is dropped by ROUTER; never block the store on it.
+    control_.send(zmq::buffer(t.producer_route), zmq::send_flags::sndmore | zmq::send_flags::dontwait);
+    control_.send(transport::encode(reply), zmq::send_flags::dontwait);
+  } catch (const zmq::error_t& e) {
+    if (!transport::isInterrupted(e)) throw;
+  }
+}
+
+void StoreService::completeIfDone(const std::string& stream_id, StreamTracker& t) {
+  if (!t.complete()) return;
+  if (!t.completion_recorded) {
+    writer_.markComplete(t.analysisId());
+    t.completion_recorded = true;
+    spdlog::info("[store] stream {} complete: analysis {} holds {} configurations", stream_id, t.analysisId(),
+                 t.stored());
+  }
+  // Counted once per process, also when it was already complete before a restart.
+  completed_.insert(stream_id);
+  stats_.streams_completed = completed_.size();
+}
+
+void StoreService::flush() {
+  if (pending_.empty()) return;
+  std::vector<std::pair<StreamTracker*, std::uint64_t>> landed;
+  {
+    Transaction tx(db_);
+    for (Pending& p : pending_) {
+      const auto& r = p.result;
+      StreamTracker& t = tracker(r.stream_id(), r.kind(), r.analysis().request());
+      if (!t.version_recorded && !r.analysis().analyzer_version().empty()) {
+        writer_.setAnalyzerVersion(t.analysisId(), r.analysis().analyzer_version());
+        t.version_recorded = true;
+      }
+      // One bad item must not cost the batch: each is its own savepoint.
+      db_.exec("SAVEPOINT item");
+      try {
+        const auto outcome = writer_.store(t.analysisId(), r, p.config);
+        db_.exec("RELEASE item");
+        if (outcome == SqliteWriter::Outcome::Duplicate) ++stats_.duplicates;
+        else {
+          ++stats_.stored;
+          stats_.bridges += static_cast<std::uint64_t>(r.analysis().bridges_size());
+        }
+        landed.emplace_back(&t, r.item());
+      } catch (const StoreError& e) {
+        db_.exec("ROLLBACK TO item");
+        db_.exec("RELEASE item");
+        rejections_.record("results", RejectedMessage("unstorable", r.stream_id() + " item " +
+                                                                        std::to_string(r.item()) + ": " + e.what()));
+      }
+    }
+    tx.commit();
+  }
+  ++stats_.batches;
+  const auto now = Clock::now();
+  for (auto& [t, item] : landed) t->markStored(item, now);
+  pending_.clear();
+}
+
+void StoreService::checkStreams() {
+  const auto now = Clock::now();
+  for (auto& [id, t] : streams_) {
+    if (t->complete()) {
+      if (!completed_.count(id)) {
+        completeIfDone(id, *t);
+        sendStatus(id, *t, {});
+      }
+      continue;
+    }
+    const auto missing = t->dueForResend(now, options_.resend_after, options_.resend_max);
+    if (!missing.empty()) {
+      ++stats_.resend_requests;
+      spdlog::info("[store] stream {}: asking for {} missing items (first {})", id, missing.size(), missing.front());
+      sendStatus(id, *t, missing);
+    }
+  }
+}
+
+StoreStats StoreService::run() {
+  auto last_check = Clock::now();
+  auto last_stats = Clock::now();
+  std::optional<Clock::time_point> exiting_since;
+  for (;;) {
+    if (transport::ShutdownSignal::requested()) {
+      spdlog::info("[store] shutdown requested: flushing {} pending results", pending_.size());
+      break;
+    }
+    zmq::pollitem_t items[] = {{results_.handle(), 0, ZMQ_POLLIN, 0}, {control_.handle(), 0, ZMQ_POLLIN, 0}};
+    try {
+      zmq::poll(items, 2, milliseconds(50));
+    } catch (const zmq::error_t& e) {
+      if (!transport::isInterrupted(e)) throw;
+      continue;
+    }
+    if (items[0].revents & ZMQ_POLLIN) receiveResults();
+    if (items[1].revents & ZMQ_POLLIN) receiveControl();
+    const auto now = Clock::now();
+    if (pending_.size() >= options_.batch_max_items ||
+        (!pending_.empty() && now - batch_started_ >= options_.batch_max_age))
+      flush();
+    if (now - last_check >= milliseconds(100)) {
+      checkStreams();
+      last_check = now;
+    }
+    if (options_.stats_interval.count() > 0 && now - last_stats >= options_.stats_interval) {
+      spdlog::info("[store] {} stored, {} duplicates, rejected: {}", stats_.stored, stats_.duplicates,
+                   rejections_.summary());
+      last_stats = now;
+    }
+    if (options_.exit_after_streams > 0 && stats_.streams_completed >= options_.exit_after_streams) {
+      // Keep answering for a moment so every producer hears "complete".
+      if (!exiting_since) exiting_since = now;
+      else if (now - *exiting_since > milliseconds(1500)) break;
+    }
+  }
+  flush();
+  stats_.rejected = rejections_.total();
+  spdlog::info("[store] stopped: {} received, {} stored, {} duplicates, {} bridges, rejected: {}", stats_.received,
+               stats_.stored, stats_.duplicates, stats_.bridges, rejections_.summary());
+  return stats_;
+}
+
+}  // namespace arches::store
