@@ -1,0 +1,26 @@
+# Multi-stage image holding the three executables (arches-generator, arches-analyzer, arches-store).
+# Build from the repository root:  docker build -f docker/Dockerfile -t arches:latest .
+FROM debian:bookworm-slim AS build
+RUN apt-get update \
+ && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
+      build-essential cmake pkg-config libeigen3-dev libprotobuf-dev protobuf-compiler \
+      libzmq3-dev cppzmq-dev libsqlite3-dev libcli11-dev libspdlog-dev libfmt-dev \
+ && rm -rf /var/lib/apt/lists/*
+WORKDIR /src
+COPY . .
+RUN cmake -S . -B /build -DCMAKE_BUILD_TYPE=Release -DARCHES_BUILD_TESTS=OFF -DARCHES_BUILD_BENCHMARKS=OFF \
+ && cmake --build /build -j "$(nproc)" \
+ && cmake --install /build --prefix /opt/arches
+
+FROM debian:bookworm-slim AS runtime
+RUN apt-get update \
+ && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
+      libprotobuf32 libzmq5 libsqlite3-0 libspdlog1.10 libfmt9 sqlite3 \
+ && rm -rf /var/lib/apt/lists/* \
+ && useradd --create-home --uid 10001 arches \
+ && mkdir -p /data && chown arches /data
+COPY --from=build /opt/arches /opt/arches
+ENV PATH=/opt/arches/bin:$PATH
+USER arches
+WORKDIR /data
+VOLUME /data
