@@ -9,3 +9,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
   add_executable(arches-generator main.cpp)
   target_link_libraries(arches-generator PRIVATE arches_generator CLI11::CLI11 spdlog::spdlog arches_warnings)
 endif()
+
+# Validation tool for generator output (scripts/validate-sequential.sh drives it).
+add_executable(arches-deposit-check tools/deposit_check.cpp)
+target_link_libraries(arches-deposit-check PRIVATE arches_generator CLI11::CLI11 spdlog::spdlog arches_warnings)

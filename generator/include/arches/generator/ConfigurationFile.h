@@ -1,0 +1,24 @@
+// Writing generator output files byte-reproducibly: length-delimited protobuf with
+// deterministic serialisation (map fields such as GenerationInfo.parameters sorted by key).
+#pragma once
+
+#include <ostream>
+#include <stdexcept>
+#include <string>
+
+#include "arches/v1/configuration.pb.h"
+
+namespace arches::generator {
+
+struct OutputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Appends one length-delimited message; throws OutputError if the stream fails.
+void writeDeterministic(std::ostream& out, const v1::Configuration& config);
+// Overwrites `path` with the delimited stream of one configuration.
+void writeConfigurationFile(const std::string& path, const v1::Configuration& config);
+// Overwrites `path` with the proto3 JSON of one configuration.
+void writeJsonFile(const std::string& path, const v1::Configuration& config);
+
+}  // namespace arches::generator

@@ -1,0 +1,95 @@
+// The drop-and-roll engine: moves one sphere along its steepest-descent path under gravity and
+// non-overlap (fall, roll on one, roll on two) through exact contact events, until it is
+// stable or a path budget is spent. Shared by the sequential deposit (budget ∞) and the
+// shaking cycle's non-sequential drop and roll (bounded budget δ per turn).
+//
+// Each turn starts from the geometry as it is (contacts recomputed, so neighbours may have
+// moved or be unstable themselves); within a turn nothing else moves. The active supports
+// come from the exact NNLS of SupportForces, never from rules of thumb; a new contact is
+// snapped to exactly σ; one contact tolerance, a distance, is used throughout.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "arches/generator/CellList.h"
+#include "arches/generator/Packing.h"
+#include "arches/generator/Random.h"
+#include "arches/generator/SupportForces.h"
+
+namespace arches::generator {
+
+struct DropAndRollOptions {
+  // Two spheres touch if their gap is at most this fraction of σ (also the floor).
+  double contact_tolerance = 1e-9;
+  // Analytic segments allowed in one turn before the sphere is declared stuck.
+  int max_segments = 10000;
+};
+
+// A sphere or the floor touching the mover: `position` is the minimum image of the other
+// sphere nearest the mover (for the floor, the mover's foot point at z = 0).
+struct Contact {
+  int id;          // sphere id or kFloor
+  Vec3 position;
+  Vec3 normal;     // unit, from the contact toward the mover's centre
+};
+
+enum class TurnStatus {
+  Stable,           // at rest on three supports (or the floor)
+  BudgetExhausted,  // path budget spent while still moving
+  SegmentLimit,     // max_segments reached (reported as unstable)
+};
+
+using SupportIds = std::array<int, 3>;  // sphere ids, or {kFloor ×3}, or {kUnstable ×3}
+
+struct TurnResult {
+  TurnStatus status = TurnStatus::SegmentLimit;
+  SupportIds supports{kUnstable, kUnstable, kUnstable};
+  double path_length = 0;  // in units of length (σ = packing.sigma())
+  int segments = 0;
+};
+
+class DropAndRoll {
+ public:
+  // The packing and the cell list must hold the same spheres; both are updated by move().
+  DropAndRoll(Packing& packing, CellList& cells, DropAndRollOptions options, std::uint64_t nudge_seed);
+
+  // Moves mobile sphere `id` along at most `budget` of path length.
+  TurnResult move(int id, double budget = std::numeric_limits<double>::infinity());
+
+  // Every sphere (and the floor) within the contact tolerance of point p, excluding `self`.
+  std::vector<Contact> contactsAt(int self, const Vec3& p) const;
+  // Three-contact stability test at the sphere's current position: its supports, or kUnstable ×3.
+  SupportIds supportsOf(int id) const;
+
+  double contactDistance() const { return sigma_ * (1 + options_.contact_tolerance); }
+  const DropAndRollOptions& options() const { return options_; }
+
+ private:
+  struct Segment {
+    Vec3 end;
+    double length;
+    int hit_id;       // sphere entering contact, kFloor, or kNoHit
+    Vec3 hit_position;
+  };
+  static constexpr int kNoHit = -100;
+
+  Segment fall(int self, const Vec3& p, const std::vector<Contact>& contacts, double budget) const;
+  Segment roll(int self, const Vec3& p, const std::vector<Contact>& contacts, const std::vector<int>& rolling_on,
+               const SupportForces& forces, double budget);
+  // Moves p so that it sits at exactly σ from every listed sphere (z = σ/2 for the floor).
+  Vec3 snap(Vec3 p, const std::vector<Contact>& constraints) const;
+  SupportIds supportsFrom(const std::vector<Contact>& contacts, const SupportForces& forces) const;
+  Vec3 randomHorizontal();
+
+  Packing& packing_;
+  CellList& cells_;
+  DropAndRollOptions options_;
+  double sigma_;
+  double tolerance_;  // contact tolerance as a distance
+  Random nudges_;
+};
+
+}  // namespace arches::generator

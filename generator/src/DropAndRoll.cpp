@@ -1,0 +1,251 @@
+// DropAndRoll: one sphere's turn as a chain of exact analytic segments (PHYSICS.md §3).
+#include "arches/generator/DropAndRoll.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include <Eigen/Dense>
+
+#include "arches/generator/MotionPaths.h"
+
+namespace arches::generator {
+
+DropAndRoll::DropAndRoll(Packing& packing, CellList& cells, DropAndRollOptions options, std::uint64_t nudge_seed)
+    : packing_(packing), cells_(cells), options_(options), sigma_(packing.sigma()),
+      tolerance_(packing.sigma() * options.contact_tolerance), nudges_(nudge_seed) {
+  if (!(options.contact_tolerance > 0 && options.contact_tolerance < 1e-3))
+    throw InvalidGeometry("contact tolerance " + std::to_string(options.contact_tolerance) + " σ must lie in (0, 1e-3)");
+  if (options.max_segments < 1) throw InvalidGeometry("max_segments " + std::to_string(options.max_segments) + " must be positive");
+}
+
+std::vector<Contact> DropAndRoll::contactsAt(int self, const Vec3& p) const {
+  std::vector<Contact> out;
+  const double reach = sigma_ + tolerance_;
+  cells_.forEachNear(p, reach, [&](int id) {
+    if (id == self) return;
+    const Vec3 q = packing_.imageNear(packing_.position(id), p);
+    const Vec3 d = p - q;
+    const double r = d.norm();
+    if (r <= reach && r > 0) out.push_back({id, q, d / r});
+  });
+  if (p.z() - sigma_ / 2 <= tolerance_) out.push_back({kFloor, Vec3(p.x(), p.y(), 0.0), Vec3::UnitZ()});
+  // Cell order depends on the history of insertions; sort so the NNLS sees a canonical order.
+  std::sort(out.begin(), out.end(), [](const Contact& a, const Contact& b) { return a.id < b.id; });
+  return out;
+}
+
+SupportIds DropAndRoll::supportsFrom(const std::vector<Contact>& contacts, const SupportForces& forces) const {
+  for (int k : forces.active)
+    if (contacts[static_cast<std::size_t>(k)].id == kFloor) return {kFloor, kFloor, kFloor};
+  if (!carriesWeight(forces)) return {kUnstable, kUnstable, kUnstable};
+  // More than three positive forces only in degenerate balances: keep the three largest.
+  std::vector<int> order = forces.active;
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return forces.force[static_cast<std::size_t>(a)] > forces.force[static_cast<std::size_t>(b)];
+  });
+  SupportIds ids{};
+  for (int k = 0; k < 3; ++k) ids[static_cast<std::size_t>(k)] = contacts[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])].id;
+  std::sort(ids.begin(), ids.end());
+  return ids;
+}
+
+SupportIds DropAndRoll::supportsOf(int id) const {
+  const auto contacts = contactsAt(id, packing_.position(id));
+  std::vector<Vec3> normals;
+  for (const auto& c : contacts) normals.push_back(c.normal);
+  return supportsFrom(contacts, solveSupportForces(normals));
+}
+
+Vec3 DropAndRoll::randomHorizontal() {
+  const double angle = kTwoPi * nudges_.uniform();
+  return {std::cos(angle), std::sin(angle), 0.0};
+}
+
+Vec3 DropAndRoll::snap(Vec3 p, const std::vector<Contact>& constraints) const {
+  // Gauss–Newton on |p − qⱼ| = σ (and z = σ/2): ≤ 3 rows, a correction of rounding size, so two
+  // minimum-norm steps reach machine precision.
+  const auto m = static_cast<Eigen::Index>(constraints.size());
+  if (m == 0) return p;
+  for (int iteration = 0; iteration < 3; ++iteration) {
+    Eigen::MatrixXd jac(m, 3);
+    Eigen::VectorXd res(m);
+    for (Eigen::Index j = 0; j < m; ++j) {
+      const auto& c = constraints[static_cast<std::size_t>(j)];
+      if (c.id == kFloor) {
+        jac.row(j) = Vec3::UnitZ().transpose();
+        res[j] = p.z() - sigma_ / 2;
+      } else {
+        const Vec3 d = p - c.position;
+        const double r = d.norm();
+        jac.row(j) = (d / r).transpose();
+        res[j] = r - sigma_;
+      }
+    }
+    const Vec3 step = jac.completeOrthogonalDecomposition().solve(res);
+    if (!step.allFinite()) break;
+    p -= step;
+  }
+  return p;
+}
+
+DropAndRoll::Segment DropAndRoll::fall(int self, const Vec3& p, const std::vector<Contact>& contacts, double budget) const {
+  auto touching = [&](int id) {
+    return std::any_of(contacts.begin(), contacts.end(), [&](const Contact& c) { return c.id == id; });
+  };
+  Segment seg{p, 0.0, kNoHit, Vec3::Zero()};
+  double best = p.z() - sigma_ / 2;  // the floor
+  int best_id = kFloor;
+  Vec3 best_q = Vec3(p.x(), p.y(), 0.0);
+  // Scan layers downward; a sphere in layer k lies below (k+1)·h, so nothing there can stop the
+  // fall above (k+1)·h + σ.
+  const double h = cells_.layerHeight();
+  for (int k = std::min(cells_.layerOf(p.z()), cells_.layerCount() - 1); k >= 0; --k) {
+    if (p.z() - best >= (k + 1) * h + sigma_) break;
+    cells_.forEachInLayer(k, p, sigma_, [&](int id) {
+      if (id == self) return;
+      const Vec3 q = packing_.imageNear(packing_.position(id), p);
+      const auto t = fallEntry(p, q, sigma_);
+      if (!t) return;
+      // A sphere already touching is ignored only for a grazing touch at path length ≈ 0.
+      if (*t < 0 || (*t <= tolerance_ && touching(id))) return;
+      if (*t < best || (*t == best && id < best_id)) best = *t, best_id = id, best_q = q;
+    });
+  }
+  if (best >= budget) {
+    seg.length = budget;
+    seg.end.z() -= budget;
+    return seg;
+  }
+  seg.length = best;
+  seg.hit_id = best_id;
+  seg.hit_position = best_q;
+  if (best_id == kFloor) {
+    seg.end.z() = sigma_ / 2;
+  } else {
+    const double dx = p.x() - best_q.x(), dy = p.y() - best_q.y();
+    seg.end.z() = best_q.z() + std::sqrt(std::max(0.0, sigma_ * sigma_ - dx * dx - dy * dy));
+  }
+  return seg;
+}
+
+DropAndRoll::Segment DropAndRoll::roll(int self, const Vec3& p, const std::vector<Contact>& contacts,
+                                       const std::vector<int>& rolling_on, const SupportForces& forces, double budget) {
+  auto other_normals_ok = [&](const Vec3& direction) {
+    for (std::size_t k = 0; k < contacts.size(); ++k) {
+      if (std::find(rolling_on.begin(), rolling_on.end(), static_cast<int>(k)) != rolling_on.end()) continue;
+      if (contacts[k].normal.dot(direction) < 0) return false;
+    }
+    return true;
+  };
+  CirclePath path;
+  const Contact& a = contacts[static_cast<std::size_t>(rolling_on[0])];
+  if (rolling_on.size() == 1) {
+    // On top of a (no downhill direction): a random horizontal nudge that leaves the other contacts.
+    Vec3 nudge = randomHorizontal();
+    for (int attempt = 0; attempt < 64 && !other_normals_ok(nudge); ++attempt) nudge = randomHorizontal();
+    path = rollOnOne(p, a.position, sigma_, nudge, tolerance_);
+  } else {
+    const Contact& b = contacts[static_cast<std::size_t>(rolling_on[1])];
+    // The direction along the circle only needs choosing exactly at its top (no downhill side).
+    const double sign = nudges_.uniform() < 0.5 ? 1.0 : -1.0;
+    auto circle = rollOnTwo(p, a.position, b.position, sigma_, sign);
+    if (circle && circle->e2.z() == 0 && !other_normals_ok(circle->e2)) circle = rollOnTwo(p, a.position, b.position, sigma_, -sign);
+    if (!circle) {
+      // Degenerate pair (vertical axis or touching at 2σ): roll on the stronger support alone.
+      const int stronger = forces.force[static_cast<std::size_t>(rolling_on[0])] >= forces.force[static_cast<std::size_t>(rolling_on[1])]
+                               ? rolling_on[0] : rolling_on[1];
+      return roll(self, p, contacts, {stronger}, forces, budget);
+    }
+    path = *circle;
+  }
+  auto touching = [&](int id) {
+    return std::any_of(contacts.begin(), contacts.end(), [&](const Contact& c) { return c.id == id; });
+  };
+  auto on_path = [&](int id) {
+    for (int k : rolling_on) if (contacts[static_cast<std::size_t>(k)].id == id) return true;
+    return false;
+  };
+  double best = std::min(path.end_angle, budget / path.radius);
+  int best_id = kNoHit;
+  Vec3 best_q = Vec3::Zero();
+  const double grazing = tolerance_ / path.radius;  // path length ≈ 0, as an angle on this circle
+  auto consider = [&](int id, const Vec3& q) {
+    const double phi = id == kFloor ? circleHeightEntry(path, sigma_ / 2) : circleEntry(path, q, sigma_);
+    if (phi == kNoEvent) return;
+    if (phi <= grazing && touching(id)) return;
+    if (phi < best || (phi == best && best_id != kNoHit && id < best_id)) best = phi, best_id = id, best_q = q;
+  };
+  const double reach = path.radius + sigma_ + tolerance_;
+  const Box& box = packing_.box();
+  cells_.forEachNear(path.centre, reach, [&](int id) {
+    if (id == self || on_path(id)) return;
+    // Small boxes can hold two images of one sphere within reach of the circle.
+    const Vec3 q0 = packing_.imageNear(packing_.position(id), path.centre);
+    for (int sx = -1; sx <= 1; ++sx)
+      for (int sy = -1; sy <= 1; ++sy) {
+        const Vec3 q = q0 + Vec3(sx * box.lx, sy * box.ly, 0.0);
+        if ((sx != 0 || sy != 0) && (q - path.centre).norm() > reach) continue;
+        consider(id, q);
+      }
+  });
+  if (path.centre.z() - path.radius - sigma_ / 2 <= tolerance_) consider(kFloor, Vec3::Zero());
+
+  Segment seg{path.point(best), path.radius * best, best_id, best_q};
+  if (best_id != kNoHit) {
+    std::vector<Contact> constraints;
+    for (int k : rolling_on) constraints.push_back(contacts[static_cast<std::size_t>(k)]);
+    constraints.push_back({best_id, best_q, Vec3::UnitZ()});
+    seg.end = snap(seg.end, constraints);
+  } else if (rolling_on.size() == 2) {
+    std::vector<Contact> constraints;
+    for (int k : rolling_on) constraints.push_back(contacts[static_cast<std::size_t>(k)]);
+    seg.end = snap(seg.end, constraints);
+  }
+  return seg;
+}
+
+TurnResult DropAndRoll::move(int id, double budget) {
+  if (id < 0 || static_cast<std::size_t>(id) >= packing_.size() || packing_.isBase(id))
+    throw std::invalid_argument("drop and roll: " + std::to_string(id) + " is not a mobile sphere id");
+  if (!(budget > 0)) throw std::invalid_argument("drop and roll: path budget " + std::to_string(budget) + " must be positive");
+  TurnResult result;
+  Vec3 p = packing_.position(id);
+  double remaining = budget;
+  std::vector<Vec3> normals;
+  for (result.segments = 0; result.segments < options_.max_segments; ++result.segments) {
+    const auto contacts = contactsAt(id, p);
+    normals.clear();
+    for (const auto& c : contacts) normals.push_back(c.normal);
+    const SupportForces forces = solveSupportForces(normals);
+    const SupportIds supports = supportsFrom(contacts, forces);
+    if (supports[0] != kUnstable) {
+      result.status = TurnStatus::Stable;
+      result.supports = supports;
+      break;
+    }
+    if (!(remaining > 0)) {
+      result.status = TurnStatus::BudgetExhausted;
+      break;
+    }
+    std::vector<int> rolling_on = forces.active;
+    if (rolling_on.size() > 2) {
+      // Rank-deficient balance that does not carry the weight: keep the two largest forces.
+      std::stable_sort(rolling_on.begin(), rolling_on.end(), [&](int a, int b) {
+        return forces.force[static_cast<std::size_t>(a)] > forces.force[static_cast<std::size_t>(b)];
+      });
+      rolling_on.resize(2);
+    }
+    const Segment seg = rolling_on.empty() ? fall(id, p, contacts, remaining) : roll(id, p, contacts, rolling_on, forces, remaining);
+    p = packing_.wrap(seg.end);
+    result.path_length += seg.length;
+    remaining -= seg.length;
+    if (!p.allFinite()) throw std::runtime_error("drop and roll: sphere " + std::to_string(id) + " reached a non-finite position");
+  }
+  packing_.setPosition(id, p);
+  cells_.move(id, packing_.position(id));
+  return result;
+}
+
+}  // namespace arches::generator
