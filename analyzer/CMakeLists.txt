@@ -17,3 +17,9 @@ target_link_libraries(arches_analyzer_cli PUBLIC arches_analyzer CLI11::CLI11 sp
 
 add_executable(arches-analyzer main.cpp)
 target_link_libraries(arches-analyzer PRIVATE arches_analyzer_cli arches_warnings)
+
+# Pipeline worker mode (`arches-analyzer worker`): the same Analyzer behind ZeroMQ sockets.
+add_library(arches_analyzer_worker STATIC src/Worker.cpp)
+target_link_libraries(arches_analyzer_worker PUBLIC arches_analyzer arches_transport PRIVATE arches_warnings)
+target_sources(arches_analyzer_cli PRIVATE cli/WorkerCommand.cpp)
+target_link_libraries(arches_analyzer_cli PUBLIC arches_analyzer_worker)

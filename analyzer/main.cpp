@@ -7,6 +7,7 @@
 #include <spdlog/spdlog.h>
 
 #include "AnalyzeCommand.h"
+#include "WorkerCommand.h"
 
 int main(int argc, char** argv) {
   namespace cli = arches::analyzer::cli;
@@ -20,6 +21,8 @@ int main(int argc, char** argv) {
   app.add_flag("-v,--verbose", verbose, "Log progress to standard error");
   cli::AnalyzeOptions analyze_options;
   CLI::App* analyze = cli::addAnalyzeCommand(app, analyze_options);
+  cli::WorkerCommandOptions worker_options;
+  CLI::App* worker = cli::addWorkerCommand(app, worker_options);
 
   try {
     app.parse(argc, argv);
@@ -31,6 +34,7 @@ int main(int argc, char** argv) {
 
   try {
     if (*analyze) return cli::runAnalyze(analyze_options);
+    if (*worker) return cli::runWorker(worker_options);
   } catch (const std::exception& e) {
     log->error("internal error: {}", e.what());
     return cli::kExitInternal;

@@ -51,11 +51,14 @@ CREATE TABLE configuration_results (
   config_id       INTEGER NOT NULL REFERENCES configurations(config_id),
   stream_item     INTEGER NOT NULL,
   n_mobile        INTEGER NOT NULL,
+  n_stabilised    INTEGER,                 -- spheres on three supports; p(alpha), <Z> use these
   n_unstabilised  INTEGER,
   n_bridges       INTEGER,
   phi_bulk        REAL,
   slab_z_min      REAL,
   slab_z_max      REAL,
+  base_top_z      REAL,
+  free_surface_z  REAL,
   z_mean_eq1      REAL,                    -- <Z> = 2 sum (3 - alpha/2) p(alpha)
   z_mean_contacts REAL,                    -- 2 x distinct support contacts / stabilised spheres
   p_alpha0 REAL, p_alpha1 REAL, p_alpha2 REAL, p_alpha3 REAL,
@@ -86,7 +89,9 @@ CREATE TABLE bridges (
   config_id    INTEGER NOT NULL,
   label        INTEGER NOT NULL,           -- 0-based, largest bridge first
   size         INTEGER NOT NULL,
-  base_count   INTEGER NOT NULL,
+  base_count   INTEGER NOT NULL,           -- base particles, the floor counting as one
+  mutual_pairs INTEGER,                    -- mutually stable bonds inside the bridge
+  unstabilised INTEGER NOT NULL,           -- a lone sphere without supports
   members      TEXT NOT NULL,              -- JSON array of mobile sphere ids
   base         TEXT NOT NULL,              -- JSON array of base particle ids (-1 = floor)
   com_x REAL, com_y REAL, com_z REAL,
@@ -108,7 +113,7 @@ CREATE VIEW configuration_stats AS
   SELECT c.run_id, c.sequence, c.cycle, c.config_id, r.analysis_id, a.kind AS analysis_kind,
          r.phi_bulk, r.z_mean_eq1, r.z_mean_contacts,
          r.p_alpha0, r.p_alpha1, r.p_alpha2, r.p_alpha3,
-         r.n_unstabilised, r.n_bridges, r.n_mobile, r.size_counts
+         r.n_stabilised, r.n_unstabilised, r.n_bridges, r.n_mobile, r.size_counts
   FROM configurations c
   JOIN configuration_results r ON r.config_id = c.config_id
   JOIN analyses a ON a.analysis_id = r.analysis_id;

@@ -81,15 +81,16 @@ SqliteWriter::SqliteWriter(Database& db) : db_(db) {
   insert_result_ = db_.prepare(
       "INSERT INTO configuration_results(analysis_id, config_id, stream_item, n_mobile, n_unstabilised, n_bridges, "
       "phi_bulk, slab_z_min, slab_z_max, z_mean_eq1, z_mean_contacts, p_alpha0, p_alpha1, p_alpha2, p_alpha3, "
-      "size_counts, worker, compute_seconds, stored_at) "
-      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19)");
+      "size_counts, worker, compute_seconds, stored_at, n_stabilised, base_top_z, free_surface_z) "
+      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20, ?21, ?22)");
   insert_sphere_ = db_.prepare(
       "INSERT INTO spheres(analysis_id, config_id, sphere_id, x, y, z, fixed, support0, support1, support2, "
       "alpha, bridge, tetra_volume) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13)");
   insert_bridge_ = db_.prepare(
       "INSERT INTO bridges(analysis_id, config_id, label, size, base_count, members, base, com_x, com_y, com_z, "
-      "axis_x, axis_y, axis_z, theta, inertia, sharpness, string_like, wraps, axis_defined) "
-      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19)");
+      "axis_x, axis_y, axis_z, theta, inertia, sharpness, string_like, wraps, axis_defined, mutual_pairs, "
+      "unstabilised) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, "
+      "?20, ?21)");
 }
 
 std::optional<StreamRecord> SqliteWriter::findStream(const std::string& stream_id) {
@@ -201,9 +202,12 @@ SqliteWriter::Outcome SqliteWriter::store(std::int64_t analysis_id, const v1::An
   r.bind(1, analysis_id).bind(2, config_id).bind(3, i64(result.item())).bind(4, n);
   if (states) r.bind(5, static_cast<std::int64_t>(a.n_unstabilised()));
   if (with_bridges) r.bind(6, static_cast<std::int64_t>(a.n_bridges()));
-  if (a.request().packing_fraction()) r.bind(7, a.phi_bulk()).bind(8, a.slab_z_min()).bind(9, a.slab_z_max());
+  if (a.request().packing_fraction()) {
+    if (a.phi_defined()) r.bind(7, a.phi_bulk()).bind(8, a.slab_z_min()).bind(9, a.slab_z_max());
+    r.bind(21, a.base_top_z()).bind(22, a.free_surface_z());
+  }
   if (states) {
-    r.bind(10, a.z_mean_eq1()).bind(11, a.z_mean_contacts());
+    r.bind(10, a.z_mean_eq1()).bind(11, a.z_mean_contacts()).bind(20, static_cast<std::int64_t>(a.n_stabilised()));
     for (int k = 0; k < a.p_alpha_size(); ++k) r.bind(12 + k, a.p_alpha(k));
   }
   if (a.size_counts_size() > 0) r.bind(16, jsonArray(a.size_counts()));
@@ -231,7 +235,7 @@ SqliteWriter::Outcome SqliteWriter::store(std::int64_t analysis_id, const v1::An
   for (const v1::Bridge& b : a.bridges()) {
     Statement& s = insert_bridge_;
     s.bind(1, analysis_id).bind(2, config_id).bind(3, static_cast<std::int64_t>(b.label()));
-    s.bind(4, static_cast<std::int64_t>(b.size())).bind(5, static_cast<std::int64_t>(b.base_size()));
+    s.bind(4, static_cast<std::int64_t>(b.size())).bind(5, static_cast<std::int64_t>(b.n_base()));
     s.bind(6, jsonArray(b.members())).bind(7, jsonArray(b.base()));
     if (geometry) {
       s.bind(8, b.com_x()).bind(9, b.com_y()).bind(10, b.com_z());
@@ -242,7 +246,8 @@ SqliteWriter::Outcome SqliteWriter::store(std::int64_t analysis_id, const v1::An
       }
     }
     s.bind(17, static_cast<std::int64_t>(b.string_like())).bind(18, static_cast<std::int64_t>(b.wraps()));
-    s.bind(19, static_cast<std::int64_t>(b.axis_defined()));
+    s.bind(19, static_cast<std::int64_t>(b.axis_defined())).bind(20, static_cast<std::int64_t>(b.mutual_pairs()));
+    s.bind(21, static_cast<std::int64_t>(b.unstabilised()));
     s.run();
   }
   counts_.bridges += static_cast<std::uint64_t>(a.bridges_size());
