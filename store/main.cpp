@@ -9,6 +9,8 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include "arches/schema/ConfigurationIO.h"
+#include "arches/schema/ConfigurationValidator.h"
 #include "arches/store/Exporter.h"
 #include "arches/store/ReplaySelection.h"
 #include "arches/store/StoreService.h"
@@ -67,6 +69,46 @@ int replay(ReplayArgs& args) {
   const transport::ProducerSummary summary = producer.finish();
   if (summary.items == 0) spdlog::warn("[replay] the selection matched no configuration");
   std::cout << "replay " << p.stream_id << ": " << summary.items << " configurations, analysis_id "
+            << summary.analysis_id << (summary.complete ? ", complete" : ", NOT confirmed by the store") << ", "
+            << summary.resent << " re-sent\n";
+  return summary.complete ? 0 : 3;
+}
+
+struct FeedArgs {
+  std::vector<std::string> inputs;
+  std::string request = "all";
+  transport::ProducerOptions producer;
+  double timeout_s = 600;
+};
+
+// Streams configuration files (length-delimited, as arches-generator writes them) into the
+// pipeline as one stream, e.g. to analyse and store runs made without --stream.
+int feed(FeedArgs& args) {
+  transport::ShutdownSignal::install();
+  auto& p = args.producer;
+  if (p.stream_id.empty())
+    p.stream_id = "feed-" + std::to_string(std::time(nullptr)) + "-" + std::to_string(::getpid());
+  p.kind = v1::STREAM_KIND_RUN;
+  p.request = transport::parseRequestSpec(args.request);
+  p.producer_name = std::string("arches-store feed ") + ARCHES_VERSION;
+  p.description = "feed of " + std::to_string(args.inputs.size()) + " file(s)";
+  p.completion_timeout = std::chrono::milliseconds(static_cast<std::int64_t>(args.timeout_s * 1000));
+  zmq::context_t context(1);
+  transport::Producer producer(context, p);
+  try {
+    for (const auto& path : args.inputs) {
+      schema::DelimitedReader reader(path);
+      v1::Configuration config;
+      while (reader.next(config)) {
+        schema::validate(config);  // refuse to feed what every worker would reject
+        producer.send(config.SerializeAsString());
+      }
+    }
+  } catch (const transport::Interrupted& e) {
+    spdlog::warn("[feed] {}", e.what());
+  }
+  const transport::ProducerSummary summary = producer.finish();
+  std::cout << "feed " << p.stream_id << ": " << summary.items << " configurations, analysis_id "
             << summary.analysis_id << (summary.complete ? ", complete" : ", NOT confirmed by the store") << ", "
             << summary.resent << " re-sent\n";
   return summary.complete ? 0 : 3;
@@ -143,6 +185,15 @@ int main(int argc, char** argv) {
   export_cmd->add_option("--format", export_args.format, "lammps or xyz")->check(CLI::IsMember({"lammps", "xyz"}))->capture_default_str();
   export_cmd->add_option("-o,--out", export_args.out, "output file (default: stdout)");
 
+  FeedArgs feed_args;
+  auto* feed_cmd = app.add_subcommand("feed", "stream configuration files into the pipeline as one stream");
+  feed_cmd->add_option("-i,--input", feed_args.inputs, "length-delimited Configuration file (repeat)")->required();
+  feed_cmd->add_option("--request", feed_args.request, "descriptor groups: all,states,bridges,geometry,tetrahedra,phi")->capture_default_str();
+  feed_cmd->add_option("--bind", feed_args.producer.work_endpoint, "PUSH endpoint to bind; workers connect")->capture_default_str();
+  feed_cmd->add_option("--control", feed_args.producer.control_endpoint, "the store's control endpoint")->capture_default_str();
+  feed_cmd->add_option("--stream-id", feed_args.producer.stream_id, "stream id (default: generated)");
+  feed_cmd->add_option("--timeout", feed_args.timeout_s, "seconds to wait for the store to confirm")->capture_default_str();
+
   std::string summary_db = "data/arches.db", summary_run;
   auto* summary_cmd = app.add_subcommand("summary", "print runs, analyses and mean descriptors");
   summary_cmd->add_option("--db", summary_db, "SQLite database file")->capture_default_str();
@@ -160,6 +211,7 @@ int main(int argc, char** argv) {
       replay_args.producer.sockets.max_message_bytes = replay_max_bytes;
       return replay(replay_args);
     }
+    if (*feed_cmd) return feed(feed_args);
     if (*export_cmd) return exportConfiguration(export_args);
     if (*summary_cmd) {
       store::Database db(summary_db, store::Database::Mode::ReadOnly);
