@@ -18,6 +18,11 @@ target_link_libraries(arches_analyzer_cli PUBLIC arches_analyzer CLI11::CLI11 sp
 add_executable(arches-analyzer main.cpp)
 target_link_libraries(arches-analyzer PRIVATE arches_analyzer_cli arches_warnings)
 
+# Synthetic support graphs for property tests and benchmarks (not linked by the executable).
+add_library(arches_analyzer_synthetic STATIC synthetic/SyntheticPacking.cpp)
+target_include_directories(arches_analyzer_synthetic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/synthetic)
+target_link_libraries(arches_analyzer_synthetic PUBLIC arches_schema PRIVATE arches_warnings)
+
 # Pipeline worker mode (`arches-analyzer worker`): the same Analyzer behind ZeroMQ sockets.
 add_library(arches_analyzer_worker STATIC src/Worker.cpp)
 target_link_libraries(arches_analyzer_worker PUBLIC arches_analyzer arches_transport PRIVATE arches_warnings)

@@ -56,12 +56,18 @@ void PeriodicUnwrapper::compute(const ConfigurationView& view, const SupportGrap
     }
   }
 
-  // Base particles with a position, each next to the first member (ascending) it supports.
+  // Base particles with a position, each next to a member it supports. When it supports
+  // several members whose images disagree (the bridge and its base wind around the box), the
+  // image nearest the members' centre is kept, a choice that does not depend on sphere ids,
+  // and the bridge is flagged.
+  Vec3 com = Vec3::Zero();
+  for (const Vec3& p : members_) com += p;
+  com /= static_cast<double>(n);
   const std::size_t floor_offset = (!base.empty() && base[0] == kFloorId) ? 1 : 0;
   base_.resize(base.size() - floor_offset);
   placed_.assign(base_.size(), 0);
-  std::size_t remaining = base_.size();
-  for (std::int32_t m = 0; m < n && remaining > 0; ++m) {
+  distance_.resize(base_.size());
+  for (std::int32_t m = 0; m < n; ++m) {
     const std::int32_t i = members[m];
     if (!view.isStabilised(i)) continue;
     const std::int32_t* s = view.supports(i);
@@ -72,10 +78,19 @@ void PeriodicUnwrapper::compute(const ConfigurationView& view, const SupportGrap
       const auto it = std::lower_bound(base.begin() + static_cast<std::ptrdiff_t>(floor_offset), base.end(), id);
       if (it == base.end() || *it != id) continue;  // rests on the bridge: not a base particle
       const auto b = static_cast<std::size_t>(it - base.begin()) - floor_offset;
-      if (placed_[b]) continue;
-      base_[b] = members_[m] + box.minimumImage(view.position(id) - pi);
-      placed_[b] = 1;
-      --remaining;
+      const Vec3 image = members_[m] + box.minimumImage(view.position(id) - pi);
+      const double d = (image - com).squaredNorm();
+      if (!placed_[b]) {
+        base_[b] = image;
+        distance_[b] = d;
+        placed_[b] = 1;
+        continue;
+      }
+      if ((image - base_[b]).norm() > mismatch) wraps_ = true;
+      if (d < distance_[b]) {
+        base_[b] = image;
+        distance_[b] = d;
+      }
     }
   }
 }

@@ -15,7 +15,10 @@ namespace arches::analyzer {
 // at its parent's unwrapped position plus the minimum-image bond (bonds are about σ long, much
 // shorter than half the box), so a bridge may be any width, even wider than the box. A bridge
 // whose bonds close a loop around the periodic direction has no consistent unwrapping: it is
-// flagged wraps() and its geometry is that of the BFS tree, not silently re-centred.
+// flagged wraps() and its geometry is that of the BFS tree, not silently re-centred. The same
+// flag is raised when one base particle supports members whose images are a box vector apart
+// (bridge plus base wind around the box); that base particle is then put at its image nearest
+// the members' centre of mass.
 class PeriodicUnwrapper {
  public:
   void compute(const ConfigurationView& view, const SupportGraph& graph, const BridgeFinder& bridges,
@@ -24,7 +27,7 @@ class PeriodicUnwrapper {
   // Unwrapped member centres, in the order of bridges.members(label).
   std::span<const Vec3> members() const { return members_; }
   // Unwrapped centres of the base particles that have one (FLOOR has none), in the order of
-  // bridges.base(label) with the FLOOR skipped.
+  // bridges.base(label) with the FLOOR skipped; each is next to a member it supports.
   std::span<const Vec3> base() const { return base_; }
   bool wraps() const { return wraps_; }
 
@@ -37,6 +40,7 @@ class PeriodicUnwrapper {
   std::vector<std::int32_t> local_;
   std::vector<std::uint32_t> stamp_;
   std::vector<std::uint8_t> placed_;
+  std::vector<double> distance_;
   std::uint32_t current_stamp_ = 0;
   bool wraps_ = false;
 };
