@@ -57,6 +57,11 @@ AxisResult MainAxis::finish(const Vec3& sum, double sigma, bool sampled) const {
 }
 
 AxisResult MainAxis::exact(std::span<const Vec3> points, double sigma) {
+  if (points.size() <= kTripleSumMaxBase) return finish(bruteForceAreaSum(points), sigma, false);
+  return sweep(points, sigma);
+}
+
+AxisResult MainAxis::sweep(std::span<const Vec3> points, double sigma) {
   const std::size_t b = points.size();
   if (b < 3) return finish(Vec3::Zero(), sigma, false);
   // Relative to the centroid: the pair terms p_a × p_c then stay of the size of the base.

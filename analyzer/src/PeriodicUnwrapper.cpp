@@ -20,11 +20,14 @@ void PeriodicUnwrapper::compute(const ConfigurationView& view, const SupportGrap
     std::fill(stamp_.begin(), stamp_.end(), 0);
     current_stamp_ = 1;
   }
-  for (std::int32_t m = 0; m < n; ++m) {
-    local_[members[m]] = m;
-    stamp_[members[m]] = current_stamp_;
+  // Most bridges have one member, which has no bonds and never lists itself as a support.
+  if (n > 1) {
+    for (std::int32_t m = 0; m < n; ++m) {
+      local_[members[m]] = m;
+      stamp_[members[m]] = current_stamp_;
+    }
   }
-  const auto is_member = [&](std::int32_t id) { return view.isMobile(id) && stamp_[id] == current_stamp_; };
+  const auto is_member = [&](std::int32_t id) { return n > 1 && view.isMobile(id) && stamp_[id] == current_stamp_; };
 
   members_.resize(n);
   placed_.assign(n, 0);
@@ -36,7 +39,7 @@ void PeriodicUnwrapper::compute(const ConfigurationView& view, const SupportGrap
   // A bond seen a second time must agree with the unwrapped positions; if it disagrees by a
   // box vector (at least σ) the loop of bonds winds around the box.
   const double mismatch = 0.5 * view.sigma();
-  for (std::size_t head = 0; head < queue_.size(); ++head) {
+  for (std::size_t head = 0; n > 1 && head < queue_.size(); ++head) {
     const std::int32_t i = queue_[head];
     const std::int32_t li = local_[i];
     const Vec3 pi = view.position(i);

@@ -54,11 +54,13 @@ void validate(const v1::Configuration& config, const ValidationOptions& options)
     const int s[3] = {config.supports(3 * i), config.supports(3 * i + 1), config.supports(3 * i + 2)};
     int unstable = 0, floor = 0;
     for (int k = 0; k < 3; ++k) {
-      const std::string where = "supports[" + std::to_string(3 * i + k) + "] (sphere " + std::to_string(i) + ") = " +
-                                std::to_string(s[k]);
+      // Built only on failure: this loop runs for every sphere of every analysed frame.
+      const auto where = [&] {
+        return "supports[" + std::to_string(3 * i + k) + "] (sphere " + std::to_string(i) + ") = " + std::to_string(s[k]);
+      };
       if (s[k] < kUnstableId || s[k] >= id_end)
-        fail(where + " is out of range [" + std::to_string(kUnstableId) + ", " + std::to_string(id_end) + ")");
-      if (s[k] == i) fail(where + ": a sphere cannot support itself");
+        fail(where() + " is out of range [" + std::to_string(kUnstableId) + ", " + std::to_string(id_end) + ")");
+      if (s[k] == i) fail(where() + ": a sphere cannot support itself");
       unstable += s[k] == kUnstableId;
       floor += s[k] == kFloorId;
     }
@@ -75,10 +77,12 @@ void validate(const v1::Configuration& config, const ValidationOptions& options)
     fail("contacts has " + std::to_string(config.contacts_size()) + " entries, not a whole number of pairs");
   for (int k = 0; k < config.contacts_size(); k += 2) {
     const int a = config.contacts(k), b = config.contacts(k + 1);
-    const std::string where = "contact " + std::to_string(k / 2) + " (" + std::to_string(a) + ", " + std::to_string(b) + ")";
-    if (a < 0 || a >= id_end) fail(where + ": first id out of range [0, " + std::to_string(id_end) + ")");
-    if (b < kFloorId || b >= id_end) fail(where + ": second id out of range [-1, " + std::to_string(id_end) + ")");
-    if (a == b) fail(where + ": a sphere cannot touch itself");
+    const auto where = [&] {
+      return "contact " + std::to_string(k / 2) + " (" + std::to_string(a) + ", " + std::to_string(b) + ")";
+    };
+    if (a < 0 || a >= id_end) fail(where() + ": first id out of range [0, " + std::to_string(id_end) + ")");
+    if (b < kFloorId || b >= id_end) fail(where() + ": second id out of range [-1, " + std::to_string(id_end) + ")");
+    if (a == b) fail(where() + ": a sphere cannot touch itself");
   }
 }
 

@@ -36,8 +36,9 @@ TEST(MainAxis, ExactSumEqualsTripleSumOnRandomBases) {
     for (int rep = 0; rep < 5; ++rep) {
       const auto p = randomBase(b, rng);
       const Vec3 brute = MainAxis::bruteForceAreaSum(p);
-      const AxisResult r = axis.exact(p, 1.0);
+      const AxisResult r = axis.sweep(p, 1.0);
       expectNear(r.area_sum, brute, 1e-9 * (1.0 + brute.norm()));
+      expectNear(axis.exact(p, 1.0).area_sum, brute, 1e-9 * (1.0 + brute.norm()));
       ASSERT_TRUE(r.defined);
       EXPECT_GE(r.axis.z(), 0.0);
       EXPECT_NEAR(r.axis.norm(), 1.0, 1e-12);
@@ -53,7 +54,7 @@ TEST(MainAxis, ExactSumEqualsTripleSumOnALatticeWithManyCollinearTriples) {
     for (int j = 0; j < 5; ++j) p.emplace_back(i, j, 0.1 * i + 0.05 * i * j);
   MainAxis axis;
   const Vec3 brute = MainAxis::bruteForceAreaSum(p);
-  const AxisResult r = axis.exact(p, 1.0);
+  const AxisResult r = axis.sweep(p, 1.0);
   expectNear(r.area_sum, brute, 1e-9 * brute.norm());
 }
 
@@ -90,6 +91,7 @@ TEST(MainAxis, CollinearBaseIsUndefinedNotNaN) {
   MainAxis axis;
   const AxisResult r = axis.exact(p, 1.0);
   EXPECT_FALSE(r.defined);
+  EXPECT_FALSE(axis.sweep(p, 1.0).defined);
   EXPECT_EQ(r.axis, Vec3::UnitZ());
   EXPECT_TRUE(r.area_sum.allFinite());
   EXPECT_FALSE(axis.sampled(p, 1.0, 100, 1).defined);
@@ -99,11 +101,13 @@ TEST(MainAxis, RepeatedBaseParticlesAreDegenerateOrIgnored) {
   MainAxis axis;
   std::vector<Vec3> two_distinct{{0, 0, 0.5}, {0, 0, 0.5}, {1, 0, 0.5}};
   EXPECT_FALSE(axis.exact(two_distinct, 1.0).defined);
+  EXPECT_FALSE(axis.sweep(two_distinct, 1.0).defined);
   std::vector<Vec3> all_same{{1, 1, 1}, {1, 1, 1}, {1, 1, 1}};
   EXPECT_FALSE(axis.exact(all_same, 1.0).defined);
+  EXPECT_FALSE(axis.sweep(all_same, 1.0).defined);
   // Same projection, different heights: the triangles through both are vertical.
   std::vector<Vec3> stacked{{0, 0, 0.5}, {0, 0, 1.5}, {1, 0, 0.5}, {0, 1, 0.5}};
-  const AxisResult r = axis.exact(stacked, 1.0);
+  const AxisResult r = axis.sweep(stacked, 1.0);
   const Vec3 brute = MainAxis::bruteForceAreaSum(stacked);
   expectNear(r.area_sum, brute, 1e-14);
   EXPECT_TRUE(r.defined);

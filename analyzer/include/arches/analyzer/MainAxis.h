@@ -31,9 +31,14 @@ struct AxisResult {
 class MainAxis {
  public:
   static constexpr double kDegenerateArea = 1e-9;  // in units of σ²
+  // Up to this many base particles the triple sum (≤ 120 triangles) is cheaper than sorting.
+  static constexpr std::size_t kTripleSumMaxBase = 10;
 
   // points: base particle centres, unwrapped into one image. sigma sets the tolerance.
+  // The exact sum: the triple sum for small bases, the angular sweep above that.
   AxisResult exact(std::span<const Vec3> points, double sigma);
+  // The angular sweep for any b (exposed so tests check it against the triple sum at every b).
+  AxisResult sweep(std::span<const Vec3> points, double sigma);
   // Unbiased estimate from `samples` uniformly drawn triangles (with replacement); cost is
   // O(samples) whatever b is. Deterministic for a given seed.
   AxisResult sampled(std::span<const Vec3> points, double sigma, std::uint32_t samples, std::uint64_t seed);
