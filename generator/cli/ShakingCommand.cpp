@@ -1,0 +1,169 @@
+// ShakingCommand: CLI11 options of `arches-generator shake` and the file/progress wiring.
+#include "ShakingCommand.h"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <string>
+
+#include <spdlog/spdlog.h>
+
+#include "arches/generator/Base.h"
+#include "arches/generator/Checkpoint.h"
+#include "arches/generator/ConfigurationFile.h"
+#include "arches/generator/Shaking.h"
+#include "arches/generator/ShakingOutput.h"
+
+namespace arches::generator::cli {
+
+namespace {
+constexpr int kExitUsage = 2, kExitOutput = 3, kExitFailure = 1;
+}  // namespace
+
+struct ShakingCommand {
+  CLI::App* app = nullptr;
+  ShakingParameters params;
+  std::string base = "rsa", preset, output, csv, checkpoint, delta = "0.2";
+  CLI::Option* amplitude_option = nullptr;
+  CLI::Option* sweeps_option = nullptr;
+  bool resume = false, fixed_step = false;
+  std::uint64_t checkpoint_every = 100;
+  double progress_seconds = 10;
+};
+
+ShakingCommand* addShakingCommand(CLI::App& app) {
+  static std::unique_ptr<ShakingCommand> holder;  // lives as long as the app's option pointers
+  holder = std::make_unique<ShakingCommand>();
+  ShakingCommand& c = *holder;
+  ShakingParameters& p = c.params;
+  auto* s = app.add_subcommand("shake", "Mehta–Barker shaking cycles from a sequential deposit");
+  c.app = s;
+  s->add_option("--preset", c.preset, "calibrated setting: phi0.560, phi0.580 or phi0.595 (sets amplitude and MC sweeps)")
+      ->check(CLI::IsMember(presetNames()));
+  c.amplitude_option = s->add_option("--amplitude,-A", p.amplitude, "shaking amplitude A (overrides the preset)")->capture_default_str();
+  s->add_option("--equilibrate", p.equilibrate, "cycles before sampling starts")->capture_default_str();
+  s->add_option("--cycles", p.cycles, "cycles after equilibration")->capture_default_str();
+  s->add_option("--sample-every", p.sample_every, "emit a configuration every this many cycles after equilibration")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  s->add_option("--seed", p.initial.seed, "PRNG seed (same seed and parameters, same bytes)")->capture_default_str();
+  s->add_option("--output,-o", c.output, "length-delimited Configuration output file")->required();
+  s->add_option("--csv", c.csv, "per-cycle CSV (default: <output>.cycles.csv)");
+  s->add_option("--checkpoint", c.checkpoint, "checkpoint file, rewritten every --checkpoint-every cycles");
+  s->add_option("--checkpoint-every", c.checkpoint_every, "cycles between checkpoints")->capture_default_str()->check(CLI::PositiveNumber);
+  s->add_flag("--resume", c.resume, "continue from --checkpoint (the output files are cut back to it)");
+  s->add_option("--n", p.initial.n, "number of mobile spheres")->capture_default_str()->check(CLI::PositiveNumber);
+  s->add_option("--lx", p.initial.box.lx, "box side in x (σ)")->capture_default_str()->check(CLI::PositiveNumber);
+  s->add_option("--ly", p.initial.box.ly, "box side in y (σ)")->capture_default_str()->check(CLI::PositiveNumber);
+  s->add_option("--base", c.base, "base of the starting deposit: rsa or flat")->capture_default_str()->check(CLI::IsMember({"rsa", "flat"}));
+  s->add_option("--base-attempts", p.initial.base.random_attempts_per_area, "RSA random trials per σ²")->capture_default_str();
+  s->add_option("--contact-tolerance", p.initial.drop.contact_tolerance, "contact tolerance as a fraction of σ")->capture_default_str();
+  s->add_option("--max-segments", p.initial.drop.max_segments, "analytic segments per turn before a sphere counts as stuck")->capture_default_str();
+  s->add_option("--randomisation-sweeps", p.randomisation_sweeps, "infinite-temperature sweeps after the expansion")->capture_default_str();
+  s->add_option("--randomisation-step", p.randomisation_step, "their trial half-width (σ)")->capture_default_str();
+  c.sweeps_option = s->add_option("--mc-sweeps", p.compression.sweeps, "compression sweeps per cycle (overrides the preset)")->capture_default_str();
+  s->add_option("--mc-temperature", p.compression.temperature, "compression temperature (m g σ)")->capture_default_str();
+  s->add_option("--mc-acceptance", p.compression.target_acceptance, "target acceptance of the adapted step")->capture_default_str();
+  s->add_option("--mc-step", p.compression.initial_step, "initial trial half-width (σ)")->capture_default_str();
+  s->add_flag("--mc-fixed-step", c.fixed_step, "do not adapt the compression step");
+  s->add_option("--delta", c.delta, "drop-and-roll path budget per turn (σ), or inf")->capture_default_str();
+  s->add_option("--drop-max-sweeps", p.settle.max_sweeps, "drop-and-roll sweep cap per cycle")->capture_default_str();
+  s->add_option("--bulk-bottom", p.bulk_bottom, "bulk φ slab starts this far above the floor (σ)")->capture_default_str();
+  s->add_option("--bulk-top", p.bulk_top, "bulk φ slab ends this far below the top centre (σ)")->capture_default_str();
+  s->add_option("--run-id", p.run_id, "run id (default: derived from seed and parameters)");
+  s->add_option("--progress", c.progress_seconds, "seconds between progress lines")->capture_default_str();
+  return holder.get();
+}
+
+bool parsed(const ShakingCommand* command) { return command && command->app->parsed(); }
+
+int runShakingCommand(ShakingCommand* command) {
+  ShakingCommand& c = *command;
+  ShakingParameters& p = c.params;
+  try {
+    p.initial.base.kind = parseBaseKind(c.base);
+    p.compression.adapt_step = !c.fixed_step;
+    if (c.delta == "inf") p.settle.path_budget = std::numeric_limits<double>::infinity();
+    else {
+      std::size_t used = 0;
+      double v = 0;
+      try { v = std::stod(c.delta, &used); } catch (const std::exception&) { used = 0; }
+      if (used != c.delta.size()) throw InvalidGeometry("--delta '" + c.delta + "' is neither a number nor inf");
+      p.settle.path_budget = v;
+    }
+    if (!c.preset.empty()) {
+      const double amplitude = p.amplitude;
+      const int sweeps = p.compression.sweeps;
+      applyPreset(c.preset, p);
+      if (c.amplitude_option->count() > 0) p.amplitude = amplitude;
+      if (c.sweeps_option->count() > 0) p.compression.sweeps = sweeps;
+    }
+    validate(p);
+    if (c.csv.empty()) c.csv = c.output + ".cycles.csv";
+    if (c.resume && c.checkpoint.empty()) throw InvalidGeometry("--resume needs --checkpoint");
+
+    std::unique_ptr<ShakingRun> run;
+    std::unique_ptr<ShakingOutput> files;
+    if (c.resume && std::filesystem::exists(c.checkpoint)) {
+      const ShakingState state = loadCheckpoint(c.checkpoint);
+      run = std::make_unique<ShakingRun>(p, state);
+      files = std::make_unique<ShakingOutput>(c.output, c.csv, &state.outputs);
+      spdlog::info("resumed from {} at cycle {} ({} samples written)", c.checkpoint, run->cycle(), run->samplesEmitted());
+    } else {
+      if (c.resume) spdlog::warn("checkpoint {} does not exist: starting from the beginning", c.checkpoint);
+      spdlog::info("sequential deposit: n={} box={}x{} seed={}", p.initial.n, p.initial.box.lx, p.initial.box.ly, p.initial.seed);
+      run = std::make_unique<ShakingRun>(p);
+      files = std::make_unique<ShakingOutput>(c.output, c.csv);
+    }
+    spdlog::info("shaking: A={} mc_sweeps={} T={} delta={} equilibrate={} cycles={} sample_every={} preset={}", p.amplitude,
+                 p.compression.sweeps, p.compression.temperature, c.delta, p.equilibrate, p.cycles, p.sample_every,
+                 p.preset.empty() ? "none" : p.preset);
+
+    using clock = std::chrono::steady_clock;
+    const auto start = clock::now();
+    auto last = start;
+    const std::uint64_t first_cycle = run->cycle();
+    const std::uint64_t total = run->totalCycles();
+    std::size_t worst_unstable = 0;
+    ShakingCallbacks callbacks;
+    callbacks.sink = [&](const v1::Configuration& config) { files->write(config); };
+    callbacks.on_cycle = [&](const CycleRecord& r, const CycleTiming& t) {
+      files->write(r);
+      worst_unstable = std::max(worst_unstable, r.unstable);
+      const auto now = clock::now();
+      if (std::chrono::duration<double>(now - last).count() < c.progress_seconds && r.cycle != total) return;
+      last = now;
+      const double elapsed = std::chrono::duration<double>(now - start).count();
+      const double rate = static_cast<double>(r.cycle - first_cycle) / elapsed;
+      const double eta = rate > 0 ? static_cast<double>(total - r.cycle) / rate : 0.0;
+      spdlog::info("cycle {}/{}  {:.3f} cycles/s  ETA {:.0f} s  phi={:.4f}  <Z>={:.3f}  unstable={}  (last cycle: mc {:.2f} s, drop {:.2f} s, {} sweeps)",
+                   r.cycle, total, rate, eta, r.phi, r.z_mean, r.unstable, t.compress, t.settle, r.drop_sweeps);
+    };
+    callbacks.on_checkpoint = [&](const ShakingRun& current) {
+      if (c.checkpoint.empty()) return;
+      ShakingState state = current.state();
+      state.outputs = files->flush();
+      saveCheckpoint(c.checkpoint, state);
+    };
+    runShaking(*run, callbacks, c.checkpoint_every);
+    files->flush();
+    spdlog::info("done: {} cycles, {} configurations in {}, per-cycle series in {}; most unstabilised spheres in a cycle: {}", run->cycle(),
+                 run->samplesEmitted(), c.output, c.csv, worst_unstable);
+    return 0;
+  } catch (const InvalidGeometry& e) {
+    spdlog::error("arches-generator shake: invalid parameter: {}", e.what());
+    return kExitUsage;
+  } catch (const CheckpointError& e) {
+    spdlog::error("arches-generator shake: checkpoint error: {}", e.what());
+    return kExitUsage;
+  } catch (const OutputError& e) {
+    spdlog::error("arches-generator shake: output error: {}", e.what());
+    return kExitOutput;
+  } catch (const std::exception& e) {
+    spdlog::error("arches-generator shake: {}", e.what());
+    return kExitFailure;
+  }
+}
+
+}  // namespace arches::generator::cli

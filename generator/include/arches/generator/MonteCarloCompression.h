@@ -1,0 +1,68 @@
+// Hard-sphere Metropolis Monte Carlo in gravity: the shaking cycle's randomisation (infinite
+// temperature, overlap test only) and its low-temperature compression (PHYSICS.md §2 stage 2).
+// Single-sphere trial moves checked against a cell list; the inner loop allocates nothing.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+
+#include "arches/generator/CellList.h"
+#include "arches/generator/Packing.h"
+#include "arches/generator/Random.h"
+
+namespace arches::generator {
+
+struct MonteCarloOptions {
+  int sweeps = 500;                 // sweeps of N trial moves per cycle
+  double temperature = 0.01;        // units of m g σ; acceptance min(1, exp(−Δz/T))
+  double target_acceptance = 0.4;   // the step is retuned after every sweep toward this
+  bool adapt_step = true;           // false: keep initial_step fixed (for benchmarks)
+  double initial_step = 0.05;       // half-width of the cubic trial displacement (σ)
+  double min_step = 1e-5;           // bounds of the adapted step (σ)
+  double max_step = 0.5;
+};
+
+struct SweepCount {
+  std::size_t trials = 0;
+  std::size_t accepted = 0;
+  double acceptance() const { return trials ? static_cast<double>(accepted) / static_cast<double>(trials) : 0.0; }
+};
+
+struct CompressionReport {
+  SweepCount moves;        // over all sweeps
+  double final_step = 0;   // step after the last adaptation (σ)
+  double last_acceptance = 0;
+};
+
+// Throws InvalidGeometry naming the bad value.
+void validate(const MonteCarloOptions& options);
+
+class MonteCarlo {
+ public:
+  // The packing and the cell list must hold the same spheres; both are updated on acceptance.
+  MonteCarlo(Packing& packing, CellList& cells);
+
+  // One sweep: mobileCount() trial moves on mobile spheres chosen uniformly at random, each a
+  // uniform displacement in the cube [−step, step]³ (in σ). Rejected if it overlaps any sphere or
+  // takes the centre below σ/2; otherwise accepted with min(1, exp(−Δz / temperature)) —
+  // temperature = ∞ is the hard-sphere (infinite-temperature) randomisation.
+  SweepCount sweep(Random& random, double step, double temperature);
+
+  // `options.sweeps` sweeps starting from `step`, retuning it after every sweep by the ratio of
+  // the measured to the target acceptance (clamped, so one bad sweep cannot collapse it).
+  CompressionReport compress(Random& random, const MonteCarloOptions& options, double step);
+
+  // True if a sphere centred at p would overlap any sphere other than `self` (distance < σ).
+  bool overlaps(int self, const Vec3& p) const;
+
+ private:
+  Packing& packing_;
+  CellList& cells_;
+  double sigma_;
+  double sigma2_;
+};
+
+inline constexpr double kInfiniteTemperature = std::numeric_limits<double>::infinity();
+
+}  // namespace arches::generator

@@ -1,0 +1,63 @@
+// Stage 3 of a shaking cycle: the non-sequential drop and roll (PHYSICS.md §2). Sweeps over the
+// unstable spheres, bottom-up by height, each moving at most a path length δ per turn along its
+// exact descent path (DropAndRoll with a budget), so spheres roll on neighbours that are still
+// unstable and can come to support one another. A sphere whose support moves is unstable again.
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <limits>
+#include <vector>
+
+#include "arches/generator/CellList.h"
+#include "arches/generator/DropAndRoll.h"
+#include "arches/generator/Packing.h"
+
+namespace arches::generator {
+
+struct SettleOptions {
+  // Path budget δ per turn (σ); infinity makes every turn a full sequential settle.
+  double path_budget = 0.2;
+  // Sweeps before the stage gives up; spheres still unstable then are reported, never hidden.
+  int max_sweeps = 5000;
+};
+
+void validate(const SettleOptions& options);
+
+struct SettleReport {
+  int sweeps = 0;
+  std::size_t turns = 0;
+  std::size_t segments = 0;
+  double path_length = 0;           // summed over all turns (σ)
+  std::size_t destabilised = 0;     // times a stable sphere lost its rest because a support moved
+  std::size_t unstable = 0;         // spheres not stabilised when the stage ended
+  bool converged() const { return unstable == 0; }
+};
+
+// Called after every turn (tests use it to watch the potential energy).
+using TurnObserver = std::function<void(int id, const TurnResult& turn)>;
+
+class ShakingDropAndRoll {
+ public:
+  // engine must act on `packing` (and its cell list).
+  ShakingDropAndRoll(Packing& packing, DropAndRoll& engine, SettleOptions options);
+
+  // supports: one triple per mobile sphere (mobile index = packing id − baseCount), packing ids;
+  // entries equal to kUnstable ×3 are the spheres to settle, the others are taken as resting on
+  // the listed supports. On return every entry holds the sphere's supports or kUnstable ×3.
+  SettleReport settle(std::vector<SupportIds>& supports, const TurnObserver& observer = {});
+
+ private:
+  void setSupports(int mobile, const SupportIds& s, std::vector<SupportIds>& supports);
+  void clearSupports(int mobile, std::vector<SupportIds>& supports);
+
+  Packing& packing_;
+  DropAndRoll& engine_;
+  SettleOptions options_;
+  // dependents_[j]: mobile indices of the spheres resting on packing id j (reverse supports).
+  std::vector<std::vector<int>> dependents_;
+  std::vector<char> queued_;
+  std::vector<int> current_, next_;
+};
+
+}  // namespace arches::generator

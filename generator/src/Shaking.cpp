@@ -1,0 +1,302 @@
+// Shaking: one Mehta–Barker cycle (expand, randomise, compress, drop and roll) and the run loop.
+#include "arches/generator/Shaking.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "arches/generator/Checkpoint.h"
+#include "arches/generator/ConfigurationBuilder.h"
+#include "arches/generator/DepositChecks.h"
+#include "arches/generator/Expansion.h"
+#include "arches/generator/Random.h"
+
+namespace arches::generator {
+
+namespace {
+
+// Random streams of a shaking run; the sequential deposit uses 0..2 of the same seed.
+constexpr std::uint64_t kMonteCarloStream = 16, kNudgeStream = 17;
+
+std::string text(double v) {
+  char buffer[40];
+  std::snprintf(buffer, sizeof buffer, "%.17g", v);
+  return buffer;
+}
+
+std::uint64_t cycleSeed(std::uint64_t seed, std::uint64_t stream, std::uint64_t cycle) {
+  return deriveSeed(deriveSeed(seed, stream), cycle);
+}
+
+double seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+struct Preset {
+  const char* name;
+  double amplitude;
+  int mc_sweeps;
+};
+// Calibrated at N = 2200 in the 6σ × 6σ box (docs/shaking.md, scripts/calibrate-shaking.sh).
+constexpr Preset kPresets[] = {
+    {"phi0.560", 0.15, 500},
+    {"phi0.580", 0.08, 500},
+    {"phi0.595", 0.045, 500},
+};
+
+}  // namespace
+
+void validate(const ShakingParameters& p) {
+  if (!(std::isfinite(p.amplitude) && p.amplitude >= 0))
+    throw InvalidGeometry("shaking amplitude " + text(p.amplitude) + " must be finite and non-negative");
+  if (p.randomisation_sweeps < 0)
+    throw InvalidGeometry("randomisation sweeps " + std::to_string(p.randomisation_sweeps) + " must not be negative");
+  if (!(p.randomisation_step > 0 && p.randomisation_step <= 1))
+    throw InvalidGeometry("randomisation step " + text(p.randomisation_step) + " σ must lie in (0, 1]");
+  validate(p.compression);
+  validate(p.settle);
+  if (p.sample_every == 0) throw InvalidGeometry("sampling interval 0 must be positive");
+  if (!(p.bulk_bottom >= 0 && p.bulk_top >= 0))
+    throw InvalidGeometry("bulk slab margins " + text(p.bulk_bottom) + ", " + text(p.bulk_top) + " σ must not be negative");
+}
+
+std::vector<std::string> presetNames() {
+  std::vector<std::string> out;
+  for (const auto& p : kPresets) out.emplace_back(p.name);
+  return out;
+}
+
+void applyPreset(const std::string& name, ShakingParameters& params) {
+  for (const auto& p : kPresets) {
+    if (name != p.name) continue;
+    params.amplitude = p.amplitude;
+    params.compression.sweeps = p.mc_sweeps;
+    params.preset = name;
+    return;
+  }
+  std::string known;
+  for (const auto& n : presetNames()) known += (known.empty() ? "" : ", ") + n;
+  throw InvalidGeometry("unknown shaking preset '" + name + "' (known: " + known + ")");
+}
+
+std::map<std::string, std::string> describe(const ShakingParameters& p) {
+  auto m = describe(p.initial);
+  m.erase("drop_path_budget");
+  m["seed"] = std::to_string(p.initial.seed);
+  m["amplitude"] = text(p.amplitude);
+  m["expansion_origin"] = "sigma/2 (base centre plane)";
+  m["randomisation_sweeps"] = std::to_string(p.randomisation_sweeps);
+  m["randomisation_step"] = text(p.randomisation_step);
+  m["mc_sweeps"] = std::to_string(p.compression.sweeps);
+  m["mc_temperature"] = text(p.compression.temperature);
+  m["mc_target_acceptance"] = text(p.compression.target_acceptance);
+  m["mc_adapt_step"] = p.compression.adapt_step ? "true" : "false";
+  m["mc_initial_step"] = text(p.compression.initial_step);
+  m["mc_min_step"] = text(p.compression.min_step);
+  m["mc_max_step"] = text(p.compression.max_step);
+  m["drop_path_budget"] = text(p.settle.path_budget);
+  m["drop_max_sweeps"] = std::to_string(p.settle.max_sweeps);
+  m["drop_order"] = "bottom-up by height, ties by id";
+  m["equilibrate"] = std::to_string(p.equilibrate);
+  m["cycles"] = std::to_string(p.cycles);
+  m["sample_every"] = std::to_string(p.sample_every);
+  m["bulk_bottom"] = text(p.bulk_bottom);
+  m["bulk_top"] = text(p.bulk_top);
+  m["preset"] = p.preset.empty() ? "none" : p.preset;
+  m["prng"] = "mt19937_64; per-cycle streams deriveSeed(deriveSeed(seed, 16|17), cycle) for Monte Carlo|nudges";
+  return m;
+}
+
+std::string defaultRunId(const ShakingParameters& p) {
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a of the parameter text
+  for (const auto& [k, v] : describe(p))
+    for (char ch : k + "=" + v + ";") h = (h ^ static_cast<unsigned char>(ch)) * 1099511628211ull;
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "shaken-s%llu-%016llx", static_cast<unsigned long long>(p.initial.seed),
+                static_cast<unsigned long long>(h));
+  return buffer;
+}
+
+std::string csvHeader() {
+  return "cycle,phi,z_mean,p_alpha0,p_alpha1,p_alpha2,p_alpha3,unstable,floor,top,randomisation_acceptance,"
+         "mc_acceptance,mc_step,drop_sweeps,turns,destabilised,sampled\n";
+}
+
+std::string csvRow(const CycleRecord& r) {
+  const double total = static_cast<double>(r.alpha[0] + r.alpha[1] + r.alpha[2] + r.alpha[3]);
+  auto frac = [&](int a) { return total > 0 ? static_cast<double>(r.alpha[a]) / total : 0.0; };
+  char buffer[512];
+  std::snprintf(buffer, sizeof buffer, "%llu,%.6f,%.5f,%.5f,%.5f,%.5f,%.5f,%zu,%zu,%.4f,%.4f,%.4f,%.6f,%d,%zu,%zu,%d\n",
+                static_cast<unsigned long long>(r.cycle), r.phi, r.z_mean, frac(0), frac(1), frac(2), frac(3), r.unstable,
+                r.floor, r.top, r.randomisation_acceptance, r.mc_acceptance, r.mc_step, r.drop_sweeps, r.turns,
+                r.destabilised, r.sampled ? 1 : 0);
+  return buffer;
+}
+
+ShakingRun::ShakingRun(const ShakingParameters& params)
+    : params_(params), packing_(params.initial.box, params.initial.sigma), cells_(params.initial.box, params.initial.sigma) {
+  validate(params_);
+  DepositResult deposit = runSequentialDeposit(params_.initial);
+  packing_ = std::move(deposit.packing);
+  supports_ = std::move(deposit.supports);
+  initial_info_ = {{"base_spheres", std::to_string(packing_.baseCount())},
+                   {"base_coverage", text(deposit.base.coverage)},
+                   {"initial_unstable_spheres", std::to_string(deposit.unstable)}};
+  mc_step_ = params_.compression.initial_step;
+  rebuildCells();
+}
+
+ShakingRun::ShakingRun(const ShakingParameters& params, const ShakingState& s)
+    : params_(params), packing_(s.box, s.sigma), cells_(s.box, s.sigma) {
+  validate(params_);
+  const auto expected = describe(params_);
+  if (s.parameters != expected) {
+    std::string diff;
+    for (const auto& [k, v] : expected) {
+      const auto it = s.parameters.find(k);
+      if (it == s.parameters.end() || it->second != v)
+        diff += " " + k + "=" + v + " (checkpoint: " + (it == s.parameters.end() ? std::string("absent") : it->second) + ")";
+    }
+    throw CheckpointError("checkpoint was written by a run with other parameters:" + diff);
+  }
+  for (std::size_t i = 0; i < s.positions.size(); ++i) {
+    if (i < s.n_base) packing_.addBase(s.positions[i]);
+    else packing_.addMobile(s.positions[i]);
+  }
+  supports_ = s.supports;
+  cycle_ = s.cycle;
+  sequence_ = s.sequence;
+  mc_step_ = s.mc_step;
+  initial_info_ = s.initial_info;
+  for (const auto& t : supports_) unstable_ += t[0] == kUnstable;
+  rebuildCells();
+}
+
+void ShakingRun::rebuildCells() {
+  cells_ = CellList(packing_.box(), packing_.sigma());
+  for (std::size_t i = 0; i < packing_.size(); ++i) cells_.insert(static_cast<int>(i), packing_.position(static_cast<int>(i)));
+}
+
+ShakingState ShakingRun::state() const {
+  ShakingState s;
+  s.parameters = describe(params_);
+  s.initial_info = initial_info_;
+  s.cycle = cycle_;
+  s.sequence = sequence_;
+  s.mc_step = mc_step_;
+  s.box = packing_.box();
+  s.sigma = packing_.sigma();
+  s.n_base = packing_.baseCount();
+  s.positions = packing_.positions();
+  s.supports = supports_;
+  return s;
+}
+
+bool ShakingRun::isSampleCycle(std::uint64_t c) const {
+  return c > params_.equilibrate && c <= totalCycles() && (c - params_.equilibrate) % params_.sample_every == 0;
+}
+
+CycleRecord ShakingRun::runCycle(CycleTiming* timing, const TurnObserver& observer) {
+  using clock = std::chrono::steady_clock;
+  const std::uint64_t c = cycle_ + 1;
+  const std::uint64_t seed = params_.initial.seed;
+  CycleRecord record;
+  record.cycle = c;
+  const auto t0 = clock::now();
+
+  // 1. Expand, then randomise at infinite temperature (hard-sphere moves only).
+  Random random(cycleSeed(seed, kMonteCarloStream, c));
+  expand(packing_, cells_, params_.amplitude, expansionOrigin(packing_));
+  MonteCarlo mc(packing_, cells_);
+  SweepCount randomised;
+  for (int s = 0; s < params_.randomisation_sweeps; ++s) {
+    const SweepCount k = mc.sweep(random, params_.randomisation_step, kInfiniteTemperature);
+    randomised.trials += k.trials;
+    randomised.accepted += k.accepted;
+  }
+  record.randomisation_acceptance = randomised.acceptance();
+  const auto t1 = clock::now();
+
+  // 2. Compress: low-temperature Metropolis in gravity, step carried over between cycles.
+  const CompressionReport compression = mc.compress(random, params_.compression, mc_step_);
+  mc_step_ = compression.final_step;
+  record.mc_acceptance = compression.moves.acceptance();
+  record.mc_step = mc_step_;
+  const auto t2 = clock::now();
+
+  // 3. Drop and roll: every sphere moved in stages 1–2, so every sphere starts unstable.
+  for (auto& t : supports_) t = {kUnstable, kUnstable, kUnstable};
+  DropAndRoll engine(packing_, cells_, params_.initial.drop, cycleSeed(seed, kNudgeStream, c));
+  ShakingDropAndRoll settle(packing_, engine, params_.settle);
+  const SettleReport settled = settle.settle(supports_, observer);
+  unstable_ = settled.unstable;
+  record.drop_sweeps = settled.sweeps;
+  record.turns = settled.turns;
+  record.destabilised = settled.destabilised;
+  const auto t3 = clock::now();
+
+  cycle_ = c;
+  const CycleRecord measured = measure(configuration());
+  record.phi = measured.phi;
+  record.z_mean = measured.z_mean;
+  for (int a = 0; a < 4; ++a) record.alpha[a] = measured.alpha[a];
+  record.unstable = unstable_;
+  record.floor = measured.floor;
+  record.top = measured.top;
+  record.sampled = isSampleCycle(c);
+  if (timing) {
+    timing->expand = seconds(t0, t1);
+    timing->compress = seconds(t1, t2);
+    timing->settle = seconds(t2, t3);
+    timing->measure = seconds(t3, clock::now());
+  }
+  return record;
+}
+
+CycleRecord ShakingRun::measure(const v1::Configuration& config) const {
+  CycleRecord r;
+  const double sigma = packing_.sigma();
+  r.top = topHeight(config);
+  double lo = params_.bulk_bottom * sigma, hi = r.top - params_.bulk_top * sigma;
+  // Packings too short for the bulk slab (small tests): the whole mobile layer instead.
+  if (!(hi - lo >= sigma)) lo = sigma, hi = r.top + sigma / 2;
+  r.phi = packingFraction(config, lo, hi);
+  const MutualSupport m = mutualSupport(config);
+  for (int a = 0; a < 4; ++a) r.alpha[a] = m.count[a];
+  r.z_mean = m.meanZ();
+  for (const auto& t : supports_) r.floor += t[0] == kFloor;
+  return r;
+}
+
+v1::Configuration ShakingRun::configuration() const {
+  RunInfo info;
+  info.kind = v1::GENERATION_KIND_SHAKEN;
+  info.seed = params_.initial.seed;
+  info.amplitude = params_.amplitude;
+  info.run_id = params_.run_id.empty() ? defaultRunId(params_) : params_.run_id;
+  info.sequence = sequence_;
+  info.cycle = cycle_;
+  info.parameters = describe(params_);
+  for (const auto& [k, v] : initial_info_) info.parameters[k] = v;
+  info.parameters["unstable_spheres"] = std::to_string(unstable_);
+  info.parameters["mc_step_final"] = text(mc_step_);
+  return toConfiguration(packing_, supports_, info, packing_.sigma() * (1 + params_.initial.drop.contact_tolerance));
+}
+
+void ShakingRun::emit(const std::function<void(const v1::Configuration&)>& sink) {
+  if (sink) sink(configuration());
+  ++sequence_;
+}
+
+void runShaking(ShakingRun& run, const ShakingCallbacks& callbacks, std::uint64_t checkpoint_every) {
+  while (!run.finished()) {
+    CycleTiming timing;
+    const CycleRecord record = run.runCycle(&timing);
+    if (record.sampled) run.emit(callbacks.sink);
+    if (callbacks.on_cycle) callbacks.on_cycle(record, timing);
+    if (callbacks.on_checkpoint && checkpoint_every > 0 && (run.cycle() % checkpoint_every == 0 || run.finished()))
+      callbacks.on_checkpoint(run);
+  }
+}
+
+}  // namespace arches::generator

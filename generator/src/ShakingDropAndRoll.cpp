@@ -1,0 +1,106 @@
+// ShakingDropAndRoll: height-ordered sweeps of bounded drop-and-roll turns with destabilisation.
+#include "arches/generator/ShakingDropAndRoll.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace arches::generator {
+
+void validate(const SettleOptions& o) {
+  if (!(o.path_budget > 0)) throw InvalidGeometry("drop-and-roll path budget δ = " + std::to_string(o.path_budget) + " σ must be positive");
+  if (o.max_sweeps < 1) throw InvalidGeometry("drop-and-roll sweep cap " + std::to_string(o.max_sweeps) + " must be positive");
+}
+
+ShakingDropAndRoll::ShakingDropAndRoll(Packing& packing, DropAndRoll& engine, SettleOptions options)
+    : packing_(packing), engine_(engine), options_(options) {
+  validate(options_);
+}
+
+void ShakingDropAndRoll::setSupports(int mobile, const SupportIds& s, std::vector<SupportIds>& supports) {
+  supports[static_cast<std::size_t>(mobile)] = s;
+  for (int j : s)
+    if (j >= 0) dependents_[static_cast<std::size_t>(j)].push_back(mobile);
+}
+
+void ShakingDropAndRoll::clearSupports(int mobile, std::vector<SupportIds>& supports) {
+  SupportIds& s = supports[static_cast<std::size_t>(mobile)];
+  for (int j : s) {
+    if (j < 0) continue;
+    auto& d = dependents_[static_cast<std::size_t>(j)];
+    const auto it = std::find(d.begin(), d.end(), mobile);
+    if (it != d.end()) {
+      *it = d.back();
+      d.pop_back();
+    }
+  }
+  s = {kUnstable, kUnstable, kUnstable};
+}
+
+SettleReport ShakingDropAndRoll::settle(std::vector<SupportIds>& supports, const TurnObserver& observer) {
+  const std::size_t n_mobile = packing_.mobileCount();
+  const int n_base = static_cast<int>(packing_.baseCount());
+  if (supports.size() != n_mobile)
+    throw std::invalid_argument("drop and roll: " + std::to_string(supports.size()) + " support triples for " +
+                                std::to_string(n_mobile) + " mobile spheres");
+  SettleReport report;
+  dependents_.assign(packing_.size(), {});
+  queued_.assign(n_mobile, 0);
+  current_.clear();
+  next_.clear();
+  for (std::size_t m = 0; m < n_mobile; ++m) {
+    const SupportIds s = supports[m];
+    if (s[0] == kUnstable) {
+      queued_[m] = 1;
+      next_.push_back(static_cast<int>(m));
+    } else {
+      supports[m] = {kUnstable, kUnstable, kUnstable};
+      setSupports(static_cast<int>(m), s, supports);
+    }
+  }
+  const auto height = [&](int m) { return packing_.position(m + n_base).z(); };
+  while (!next_.empty() && report.sweeps < options_.max_sweeps) {
+    std::swap(current_, next_);
+    next_.clear();
+    // Bottom-up order, ties by id: the order is a parameter of the physics (PHYSICS.md §2), so
+    // it is pinned down exactly rather than left to the container.
+    std::sort(current_.begin(), current_.end(), [&](int a, int b) {
+      const double za = height(a), zb = height(b);
+      return za < zb || (za == zb && a < b);
+    });
+    for (int m : current_) queued_[static_cast<std::size_t>(m)] = 0;
+    ++report.sweeps;
+    for (int m : current_) {
+      const int id = m + n_base;
+      const TurnResult turn = engine_.move(id, options_.path_budget);
+      ++report.turns;
+      report.segments += static_cast<std::size_t>(turn.segments);
+      report.path_length += turn.path_length;
+      if (turn.path_length > 0) {
+        // Everything resting on the mover has lost a support.
+        auto& resting = dependents_[static_cast<std::size_t>(id)];
+        while (!resting.empty()) {
+          const int d = resting.back();
+          clearSupports(d, supports);  // removes d from `resting` too
+          ++report.destabilised;
+          if (!queued_[static_cast<std::size_t>(d)]) {
+            queued_[static_cast<std::size_t>(d)] = 1;
+            next_.push_back(d);
+          }
+        }
+      }
+      if (turn.status == TurnStatus::Stable) {
+        setSupports(m, turn.supports, supports);
+      } else if (!queued_[static_cast<std::size_t>(m)]) {
+        queued_[static_cast<std::size_t>(m)] = 1;
+        next_.push_back(m);
+      }
+      if (observer) observer(id, turn);
+    }
+  }
+  report.unstable = 0;
+  for (const auto& s : supports) report.unstable += s[0] == kUnstable;
+  return report;
+}
+
+}  // namespace arches::generator
