@@ -6,10 +6,18 @@ target_link_libraries(arches_generator PUBLIC Eigen3::Eigen arches_schema PRIVAT
 target_compile_definitions(arches_generator PRIVATE ARCHES_VERSION="${ARCHES_VERSION_STRING}")
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
-  add_executable(arches-generator main.cpp)
+  add_executable(arches-generator main.cpp cli/ShakingCommand.cpp)
   target_link_libraries(arches-generator PRIVATE arches_generator CLI11::CLI11 spdlog::spdlog arches_warnings)
 endif()
 
 # Validation tool for generator output (scripts/validate-sequential.sh drives it).
 add_executable(arches-deposit-check tools/deposit_check.cpp)
 target_link_libraries(arches-deposit-check PRIVATE arches_generator CLI11::CLI11 spdlog::spdlog arches_warnings)
+
+# Streaming output (--stream): the sink and its producer thread, kept out of the socket-free library.
+if(TARGET arches-generator)
+  add_library(arches_generator_stream STATIC stream/StreamSink.cpp)
+  target_include_directories(arches_generator_stream PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/stream)
+  target_link_libraries(arches_generator_stream PUBLIC arches_transport CLI11::CLI11 Threads::Threads PRIVATE arches_warnings)
+  target_link_libraries(arches-generator PRIVATE arches_generator_stream)
+endif()

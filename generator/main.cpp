@@ -12,6 +12,8 @@
 #include "arches/generator/Base.h"
 #include "arches/generator/ConfigurationFile.h"
 #include "arches/generator/SequentialDeposit.h"
+#include "StreamSink.h"
+#include "cli/ShakingCommand.h"
 
 namespace {
 
@@ -46,28 +48,43 @@ int main(int argc, char** argv) {
   sequential->add_option("--max-segments", params.drop.max_segments, "analytic segments per sphere before it is declared stuck")
       ->capture_default_str();
   sequential->add_option("--run-id", params.run_id, "run id (default: derived from seed and parameters)");
-  sequential->add_option("--output,-o", output, "length-delimited Configuration output file")->required();
+  sequential->add_option("--output,-o", output, "length-delimited Configuration output file (required without --stream)");
+  arches::generator::stream::StreamOptions stream_options;
+  arches::generator::stream::addStreamOptions(*sequential, stream_options);
   sequential->add_option("--json", json, "also write the configuration as JSON");
   sequential->add_option("--progress", progress_every, "log progress every this many spheres (default n/20)");
+
+  auto* shake = arches::generator::cli::addShakingCommand(app);
 
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : kExitUsage;
   }
+  if (arches::generator::cli::parsed(shake)) return arches::generator::cli::runShakingCommand(shake);
 
   try {
     params.base.kind = arches::generator::parseBaseKind(base);
     if (progress_every == 0) progress_every = std::max<std::size_t>(1, params.n / 20);
     spdlog::info("sequential deposit: n={} box={}x{} seed={} base={}", params.n, params.box.lx, params.box.ly, params.seed, base);
     auto progress = [](std::size_t done, std::size_t total) { spdlog::info("deposited {}/{}", done, total); };
+    if (output.empty() && !stream_options.enabled()) {
+      spdlog::error("arches-generator: give --output, --stream or both");
+      return kExitUsage;
+    }
+    std::unique_ptr<arches::generator::stream::StreamSink> streamer;
+    if (stream_options.enabled())
+      streamer = std::make_unique<arches::generator::stream::StreamSink>(
+          stream_options, params.run_id.empty() ? arches::generator::defaultRunId(params) : params.run_id);
     auto sink = [&](const arches::v1::Configuration& c) {
-      arches::generator::writeConfigurationFile(output, c);
+      if (streamer) (*streamer)(c);
+      if (!output.empty()) arches::generator::writeConfigurationFile(output, c);
       if (!json.empty()) arches::generator::writeJsonFile(json, c);
     };
     const auto result = arches::generator::runSequential(params, sink, progress, progress_every);
     spdlog::info("done: {} base spheres (coverage {:.4f}), {} mobile, {} unstable, {} segments; wrote {}", result.packing.baseCount(),
                  result.base.coverage, result.packing.mobileCount(), result.unstable, result.segments, output);
+    if (streamer && !streamer->finish().complete) return kExitFailure;
     return result.unstable == 0 ? 0 : kExitFailure;
   } catch (const arches::generator::InvalidGeometry& e) {
     spdlog::error("arches-generator: invalid parameter: {}", e.what());

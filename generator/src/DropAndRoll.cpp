@@ -223,6 +223,14 @@ TurnResult DropAndRoll::move(int id, double budget) {
     if (supports[0] != kUnstable) {
       result.status = TurnStatus::Stable;
       result.supports = supports;
+      // Supports found within the tolerance (not by an event of this turn) are snapped to
+      // exactly σ too; the correction is at most the tolerance.
+      std::vector<Contact> resting;
+      for (const auto& c : contacts)
+        if (std::find(supports.begin(), supports.end(), c.id) != supports.end()) resting.push_back(c);
+      if (supports[0] == kFloor) resting.resize(1);
+      const Vec3 snapped = snap(p, resting);
+      if ((snapped - p).norm() <= 2 * tolerance_) p = packing_.wrap(snapped);  // 2×: rounding of the gap itself
       break;
     }
     if (!(remaining > 0)) {

@@ -1,0 +1,134 @@
+// The generator's streaming sink and its producer thread.
+#include "StreamSink.h"
+
+#include <chrono>
+#include <cstdlib>
+
+#include <spdlog/spdlog.h>
+
+#include "arches/transport/RequestSpec.h"
+#include "arches/transport/ShutdownSignal.h"
+
+namespace arches::generator::stream {
+
+using std::chrono::milliseconds;
+
+void addStreamOptions(CLI::App& command, StreamOptions& options) {
+  command.add_option("--stream", options.work_endpoint,
+                     "also stream to analyzer workers: PUSH endpoint to bind, e.g. " +
+                         std::string(transport::kDefaultWorkEndpoint));
+  command.add_option("--store-control", options.control_endpoint, "the store's control endpoint (with --stream)")
+      ->capture_default_str();
+  command.add_option("--analysis", options.request, "descriptor groups the workers compute (with --stream)")
+      ->capture_default_str();
+  command.add_option("--stream-timeout", options.timeout_s, "seconds to wait for the store to confirm the run")
+      ->capture_default_str();
+}
+
+StreamSink::StreamSink(const StreamOptions& options, const std::string& stream_id)
+    : options_(options), stream_id_(stream_id) {
+  (void)transport::parseRequestSpec(options_.request);  // fail now on a bad list
+  transport::ShutdownSignal::install();
+  std::promise<void> ready;
+  auto started = ready.get_future();
+  thread_ = std::thread([this, &ready] { loop(ready); });
+  try {
+    started.get();
+  } catch (...) {
+    thread_.join();
+    throw;
+  }
+}
+
+StreamSink::~StreamSink() {
+  if (thread_.joinable()) {
+    {
+      std::lock_guard lock(mutex_);
+      ending_ = true;
+    }
+    changed_.notify_all();
+    thread_.join();
+  }
+}
+
+void StreamSink::operator()(const v1::Configuration& config) {
+  std::string bytes = config.SerializeAsString();
+  std::unique_lock lock(mutex_);
+  changed_.wait(lock, [&] { return queue_.size() < options_.queue || failed_; });
+  if (failed_) throw std::runtime_error("streaming failed: " + failure_);
+  queue_.push_back(std::move(bytes));
+  changed_.notify_all();
+}
+
+transport::ProducerSummary StreamSink::finish() {
+  {
+    std::lock_guard lock(mutex_);
+    ending_ = true;
+  }
+  changed_.notify_all();
+  thread_.join();
+  if (failed_) throw std::runtime_error("streaming failed: " + failure_);
+  return summary_;
+}
+
+void StreamSink::loop(std::promise<void>& ready) {
+  std::unique_ptr<transport::Producer> producer;
+  zmq::context_t context(1);
+  try {
+    transport::ProducerOptions p;
+    p.work_endpoint = options_.work_endpoint;
+    p.control_endpoint = options_.control_endpoint;
+    p.stream_id = stream_id_;
+    p.kind = v1::STREAM_KIND_RUN;
+    p.request = transport::parseRequestSpec(options_.request);
+    p.producer_name = "arches-generator";
+    p.completion_timeout = milliseconds(static_cast<std::int64_t>(options_.timeout_s * 1000));
+    producer = std::make_unique<transport::Producer>(context, p);
+    spdlog::info("streaming run {} to workers on {} (store control {})", stream_id_, p.work_endpoint,
+                 p.control_endpoint);
+    ready.set_value();
+  } catch (...) {
+    ready.set_exception(std::current_exception());
+    return;
+  }
+  try {
+    for (;;) {
+      std::string next;
+      bool end = false;
+      {
+        std::unique_lock lock(mutex_);
+        changed_.wait_for(lock, milliseconds(20), [&] { return !queue_.empty() || ending_; });
+        if (!queue_.empty()) {
+          next = std::move(queue_.front());
+          queue_.pop_front();
+        } else {
+          end = ending_;
+        }
+      }
+      changed_.notify_all();
+      if (transport::ShutdownSignal::requested()) break;
+      if (!next.empty()) producer->send(std::move(next));
+      else if (end) break;
+      else producer->idle(milliseconds(0));
+    }
+  } catch (const transport::Interrupted& e) {
+    spdlog::warn("{}", e.what());
+  } catch (const std::exception& e) {
+    std::lock_guard lock(mutex_);
+    failed_ = true;
+    failure_ = e.what();
+    changed_.notify_all();
+    return;
+  }
+  summary_ = producer->finish();
+  if (transport::ShutdownSignal::requested()) {
+    // The simulation cannot be interrupted mid-cycle; the stream is closed, so end here.
+    spdlog::warn("signal {}: stream {} closed after {} configurations ({}); exiting",
+                 transport::ShutdownSignal::signalNumber(), stream_id_, summary_.items,
+                 summary_.complete ? "confirmed by the store" : "not confirmed");
+    producer.reset();
+    std::_Exit(128 + transport::ShutdownSignal::signalNumber());
+  }
+}
+
+}  // namespace arches::generator::stream

@@ -1,0 +1,7 @@
+arches_add_test(generator_tests
+  SOURCES MotionPaths_TEST.cpp SupportForces_TEST.cpp CellList_TEST.cpp Base_TEST.cpp DropAndRoll_TEST.cpp
+          SequentialDeposit_TEST.cpp ConfigurationBuilder_TEST.cpp
+  LIBS arches_generator)
+
+# Shaking cycles (issue 6): kept in its own executable so its suite runs and times separately.
+arches_add_test(shaking_tests SOURCES Shaking_TEST.cpp LIBS arches_generator)

@@ -1,0 +1,336 @@
+// Shaking cycles at small N: invariants of every emitted configuration, bit-identical output for
+// one seed, checkpoint/resume identity (in memory and through the files), mutual stabilisation
+// with a bounded path δ and its absence at δ = ∞, and energy that never rises in drop and roll.
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "arches/generator/Checkpoint.h"
+#include "arches/generator/ConfigurationFile.h"
+#include "arches/generator/DepositChecks.h"
+#include "arches/generator/Expansion.h"
+#include "arches/generator/MonteCarloCompression.h"
+#include "arches/generator/Shaking.h"
+#include "arches/generator/ShakingDropAndRoll.h"
+#include "arches/generator/ShakingOutput.h"
+#include "arches/schema/ConfigurationIO.h"
+#include "arches/schema/ConfigurationValidator.h"
+
+using namespace arches::generator;
+
+namespace {
+
+constexpr double kTolerance = 1e-7;  // invariant tolerance, fraction of σ
+
+ShakingParameters smallRun(std::uint64_t seed = 3) {
+  ShakingParameters p;
+  p.initial.n = 250;
+  p.initial.box = {4.0, 4.0};
+  p.initial.seed = seed;
+  p.amplitude = 0.1;
+  p.compression.sweeps = 60;
+  p.cycles = 6;
+  p.sample_every = 1;
+  return p;
+}
+
+std::string bytesOf(const arches::v1::Configuration& c) {
+  std::ostringstream out;
+  writeDeterministic(out, c);
+  return out.str();
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+struct Collected {
+  std::vector<std::string> configurations;
+  std::string csv;
+};
+
+Collected runAll(ShakingRun& run, std::uint64_t until = ~0ull) {
+  Collected out;
+  while (!run.finished() && run.cycle() < until) {
+    const CycleRecord r = run.runCycle();
+    if (r.sampled) run.emit([&](const arches::v1::Configuration& c) { out.configurations.push_back(bytesOf(c)); });
+    out.csv += csvRow(r);
+  }
+  return out;
+}
+
+double potentialEnergy(const Packing& p) {
+  double e = 0;
+  for (std::size_t i = p.baseCount(); i < p.size(); ++i) e += p.position(static_cast<int>(i)).z();
+  return e;
+}
+
+double mutualFraction(const arches::v1::Configuration& c) {
+  const MutualSupport m = mutualSupport(c);
+  const double total = static_cast<double>(m.count[0] + m.count[1] + m.count[2] + m.count[3]);
+  return 1 - static_cast<double>(m.count[0]) / total;
+}
+
+std::filesystem::path scratch(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("arches-shaking-test-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  return dir / name;
+}
+
+}  // namespace
+
+TEST(Shaking, EveryEmittedConfigurationSatisfiesTheInvariants) {
+  ShakingParameters p = smallRun();
+  ShakingRun run(p);
+  std::size_t checked = 0;
+  while (!run.finished()) {
+    const CycleRecord record = run.runCycle();
+    ASSERT_TRUE(record.sampled);
+    run.emit([&](const arches::v1::Configuration& c) {
+      ++checked;
+      EXPECT_EQ(c.generation().kind(), arches::v1::GENERATION_KIND_SHAKEN);
+      EXPECT_EQ(c.cycle(), record.cycle);
+      EXPECT_EQ(c.sequence(), checked - 1);
+      EXPECT_DOUBLE_EQ(c.generation().amplitude(), p.amplitude);
+      EXPECT_EQ(c.generation().parameters().at("drop_path_budget"), "0.20000000000000001");
+      EXPECT_EQ(c.generation().parameters().at("mc_sweeps"), "60");
+      EXPECT_NO_THROW(arches::validate(c));
+      const InvariantReport inv = checkInvariants(c, kTolerance);
+      EXPECT_EQ(inv.non_finite, 0u);
+      EXPECT_EQ(inv.outside_box, 0u);
+      EXPECT_EQ(inv.below_floor, 0u);
+      EXPECT_EQ(inv.overlapping_pairs, 0u) << "max overlap " << inv.max_overlap << " σ at cycle " << c.cycle();
+      EXPECT_LT(inv.max_overlap, kTolerance);
+      EXPECT_EQ(inv.supports_not_touching, 0u) << "max support gap " << inv.max_support_gap;
+      EXPECT_EQ(inv.failed_stability, 0u);
+      // Unstabilised spheres are marked, never hidden: the message and the record agree.
+      EXPECT_EQ(inv.unstable_marked, record.unstable);
+      EXPECT_LE(record.unstable, p.initial.n / 50);
+    });
+    EXPECT_GT(record.mc_acceptance, 0.2);
+    EXPECT_LT(record.mc_acceptance, 0.6);
+    EXPECT_LT(record.z_mean, 6.0);
+  }
+  EXPECT_EQ(checked, p.cycles);
+}
+
+TEST(Shaking, SameSeedSameBytesOtherSeedOtherBytes) {
+  ShakingParameters p = smallRun();
+  p.cycles = 3;
+  ShakingRun a(p), b(p);
+  const Collected ca = runAll(a), cb = runAll(b);
+  ASSERT_EQ(ca.configurations.size(), 3u);
+  EXPECT_EQ(ca.configurations, cb.configurations);
+  EXPECT_EQ(ca.csv, cb.csv);
+  ShakingRun c(smallRun(4));
+  c.runCycle();
+  ShakingRun d(smallRun(3));
+  d.runCycle();
+  EXPECT_NE(bytesOf(c.configuration()), bytesOf(d.configuration()));
+}
+
+TEST(Shaking, ResumedRunIsIdenticalToUninterruptedRun) {
+  ShakingParameters p = smallRun();
+  ShakingRun whole(p);
+  const Collected reference = runAll(whole);
+
+  ShakingRun first(p);
+  Collected head = runAll(first, 2);
+  const auto path = scratch("memory.ckpt").string();
+  saveCheckpoint(path, first.state());
+  ShakingRun resumed(p, loadCheckpoint(path));
+  EXPECT_EQ(resumed.cycle(), 2u);
+  const Collected tail = runAll(resumed);
+  head.configurations.insert(head.configurations.end(), tail.configurations.begin(), tail.configurations.end());
+  EXPECT_EQ(head.configurations, reference.configurations);
+  EXPECT_EQ(head.csv + tail.csv, reference.csv);
+}
+
+TEST(Shaking, ResumeThroughFilesCutsBackWhatFollowedTheCheckpoint) {
+  ShakingParameters p = smallRun();
+  p.cycles = 5;
+  const auto pb = scratch("run.pb").string(), csv = scratch("run.csv").string();
+  const auto ref_pb = scratch("ref.pb").string(), ref_csv = scratch("ref.csv").string();
+  const auto ckpt = scratch("run.ckpt").string();
+  {
+    ShakingRun run(p);
+    ShakingOutput files(ref_pb, ref_csv);
+    runShaking(run, {[&](const auto& c) { files.write(c); }, [&](const CycleRecord& r, const CycleTiming&) { files.write(r); }, {}});
+    files.flush();
+  }
+  {
+    // Interrupted: checkpoint after cycle 2, then two more cycles written before the "crash".
+    ShakingRun run(p);
+    ShakingOutput files(pb, csv);
+    ShakingCallbacks cb{[&](const auto& c) { files.write(c); }, [&](const CycleRecord& r, const CycleTiming&) { files.write(r); },
+                        [&](const ShakingRun& r) {
+                          if (r.cycle() != 2) return;
+                          ShakingState s = r.state();
+                          s.outputs = files.flush();
+                          saveCheckpoint(ckpt, s);
+                        }};
+    while (run.cycle() < 4) {
+      const CycleRecord r = run.runCycle();
+      if (r.sampled) run.emit(cb.sink);
+      cb.on_cycle(r, {});
+      cb.on_checkpoint(run);
+    }
+    files.flush();
+  }
+  {
+    const ShakingState s = loadCheckpoint(ckpt);
+    ShakingRun run(p, s);
+    ShakingOutput files(pb, csv, &s.outputs);
+    runShaking(run, {[&](const auto& c) { files.write(c); }, [&](const CycleRecord& r, const CycleTiming&) { files.write(r); }, {}});
+    files.flush();
+  }
+  EXPECT_EQ(slurp(pb), slurp(ref_pb));
+  EXPECT_EQ(slurp(csv), slurp(ref_csv));
+  EXPECT_EQ(arches::readConfigurations(pb).size(), 5u);
+}
+
+TEST(Shaking, CheckpointRejectsOtherParametersAndDamage) {
+  ShakingParameters p = smallRun();
+  p.initial.n = 60;
+  ShakingRun run(p);
+  run.runCycle();
+  const auto path = scratch("other.ckpt").string();
+  saveCheckpoint(path, run.state());
+  ShakingParameters q = p;
+  q.amplitude = 0.2;
+  EXPECT_THROW(ShakingRun(q, loadCheckpoint(path)), CheckpointError);
+  std::string bytes = slurp(path);
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes.substr(0, bytes.size() - 5);
+  EXPECT_THROW(loadCheckpoint(path), CheckpointError);
+  EXPECT_THROW(loadCheckpoint(scratch("missing.ckpt").string()), CheckpointError);
+}
+
+// PHYSICS.md §2: arches (α > 0) come from spheres rolling on still-unstable neighbours with a
+// bounded path; with δ = ∞ each sphere settles fully in its turn, a sequential deposit.
+TEST(Shaking, MutualStabilisationNeedsABoundedPath) {
+  ShakingParameters bounded = smallRun(5);
+  bounded.cycles = 3;
+  ShakingParameters unbounded = bounded;
+  unbounded.settle.path_budget = std::numeric_limits<double>::infinity();
+  ShakingRun a(bounded), b(unbounded);
+  runAll(a);
+  runAll(b);
+  const double fa = mutualFraction(a.configuration()), fb = mutualFraction(b.configuration());
+  EXPECT_GT(fa, 0.4) << "bounded δ: fraction of spheres with a mutual support";
+  EXPECT_LT(fb, 0.05) << "δ = ∞: fraction of spheres with a mutual support";
+}
+
+TEST(ShakingDropAndRoll, EnergyNeverRisesAndEveryTurnLowersItsMover) {
+  SequentialParameters sp;
+  sp.n = 250;
+  sp.box = {4.0, 4.0};
+  sp.seed = 8;
+  DepositResult deposit = runSequentialDeposit(sp);
+  Packing& packing = deposit.packing;
+  CellList cells(packing.box(), packing.sigma());
+  for (std::size_t i = 0; i < packing.size(); ++i) cells.insert(static_cast<int>(i), packing.position(static_cast<int>(i)));
+  expand(packing, cells, 0.2, expansionOrigin(packing));
+  MonteCarlo mc(packing, cells);
+  Random random(11);
+  mc.sweep(random, 0.05, kInfiniteTemperature);
+  MonteCarloOptions options;
+  options.sweeps = 30;
+  mc.compress(random, options, 0.05);
+
+  std::vector<double> height(packing.size());
+  for (std::size_t i = 0; i < packing.size(); ++i) height[i] = packing.position(static_cast<int>(i)).z();
+  double energy = potentialEnergy(packing);
+  const double start = energy;
+  std::vector<SupportIds> supports(packing.mobileCount(), SupportIds{kUnstable, kUnstable, kUnstable});
+  DropAndRoll engine(packing, cells, DropAndRollOptions{}, 21);
+  ShakingDropAndRoll settle(packing, engine, SettleOptions{0.2, 5000});
+  std::size_t rises = 0, turns = 0;
+  const SettleReport report = settle.settle(supports, [&](int id, const TurnResult& turn) {
+    ++turns;
+    const double z = packing.position(id).z();
+    // Snapping a new contact to exactly σ moves the centre by rounding only.
+    rises += z > height[static_cast<std::size_t>(id)] + 1e-12;
+    EXPECT_LE(turn.path_length, 0.2 * (1 + 1e-12));
+    energy += z - height[static_cast<std::size_t>(id)];
+    height[static_cast<std::size_t>(id)] = z;
+  });
+  EXPECT_EQ(rises, 0u);
+  EXPECT_EQ(turns, report.turns);
+  EXPECT_LT(potentialEnergy(packing), start);
+  EXPECT_NEAR(potentialEnergy(packing), energy, 1e-9 * static_cast<double>(packing.size()));
+  EXPECT_GT(report.destabilised, 0u) << "supports moving under resting spheres is the non-sequential part";
+  EXPECT_GT(report.sweeps, 1);
+  for (const auto& s : supports) EXPECT_NE(s[0], kUnstable);
+}
+
+TEST(MonteCarlo, CompressionAdaptsTheStepAndCreatesNoOverlap) {
+  SequentialParameters sp;
+  sp.n = 200;
+  sp.box = {4.0, 4.0};
+  sp.seed = 9;
+  DepositResult deposit = runSequentialDeposit(sp);
+  Packing& packing = deposit.packing;
+  CellList cells(packing.box(), packing.sigma());
+  for (std::size_t i = 0; i < packing.size(); ++i) cells.insert(static_cast<int>(i), packing.position(static_cast<int>(i)));
+  expand(packing, cells, 0.3, expansionOrigin(packing));
+  const double expanded = potentialEnergy(packing);
+  MonteCarlo mc(packing, cells);
+  Random random(12);
+  MonteCarloOptions options;
+  options.sweeps = 80;
+  options.initial_step = 0.4;
+  const CompressionReport r = mc.compress(random, options, options.initial_step);
+  EXPECT_NEAR(r.last_acceptance, 0.4, 0.12);
+  EXPECT_LT(r.final_step, 0.4);
+  EXPECT_LT(potentialEnergy(packing), expanded) << "gravity at low temperature compacts";
+  for (std::size_t i = packing.baseCount(); i < packing.size(); ++i) {
+    const int id = static_cast<int>(i);
+    EXPECT_FALSE(mc.overlaps(id, packing.position(id)));
+    EXPECT_GE(packing.position(id).z(), packing.sigma() / 2);
+  }
+}
+
+TEST(Expansion, StretchesHeightsAboveTheBasePlaneOnly) {
+  Packing packing({4, 4}, 1.0);
+  packing.addBase({1, 1, 0.5});
+  packing.addMobile({1, 1, 1.5});
+  packing.addMobile({2.5, 1, 3.0});
+  CellList cells(packing.box(), 1.0);
+  for (int i = 0; i < 3; ++i) cells.insert(i, packing.position(i));
+  expand(packing, cells, 0.5, expansionOrigin(packing));
+  EXPECT_DOUBLE_EQ(packing.position(0).z(), 0.5);
+  EXPECT_DOUBLE_EQ(packing.position(1).z(), 2.0);
+  EXPECT_DOUBLE_EQ(packing.position(2).z(), 4.25);
+  EXPECT_DOUBLE_EQ(packing.position(2).x(), 2.5);
+  EXPECT_THROW(expand(packing, cells, -0.1, 0.5), InvalidGeometry);
+  EXPECT_THROW(expand(packing, cells, std::nan(""), 0.5), InvalidGeometry);
+}
+
+TEST(Shaking, ParametersAndPresetsAreChecked) {
+  ShakingParameters p;
+  for (const auto& name : presetNames()) {
+    EXPECT_NO_THROW(applyPreset(name, p));
+    EXPECT_EQ(p.preset, name);
+    EXPECT_EQ(describe(p).at("preset"), name);
+  }
+  EXPECT_THROW(applyPreset("phi0.7", p), InvalidGeometry);
+  ShakingParameters bad;
+  bad.settle.path_budget = 0;
+  EXPECT_THROW(validate(bad), InvalidGeometry);
+  bad = {};
+  bad.compression.target_acceptance = 1.5;
+  EXPECT_THROW(validate(bad), InvalidGeometry);
+  bad = {};
+  bad.sample_every = 0;
+  EXPECT_THROW(validate(bad), InvalidGeometry);
+}
