@@ -139,6 +139,16 @@ std::vector<double> tetrahedronVolumes(const v1::Configuration& c) {
   return out;
 }
 
+double smoothedMode(const std::vector<double>& values, double bandwidth, double lo, double hi, double step) {
+  double mode = lo, best = -1;
+  for (double x = lo; x <= hi; x += step) {
+    double density = 0;
+    for (double v : values) density += std::exp(-0.5 * (v - x) * (v - x) / (bandwidth * bandwidth));
+    if (density > best) best = density, mode = x;
+  }
+  return mode;
+}
+
 MutualSupport mutualSupport(const v1::Configuration& c) {
   MutualSupport m;
   const int n = c.positions_size() / 3;

@@ -1,6 +1,6 @@
 // arches-deposit-check: validates generator output files and measures what PHYSICS.md §6 asks
-// of a sequential deposit (invariants, α/Z, bulk φ and φ(z), tetrahedron volumes). Thin: the
-// measurements live in DepositChecks.
+// of a sequential deposit (invariants, α/Z, bulk φ and φ(z), tetrahedron volumes), per file and
+// pooled over all files. Thin: the measurements live in DepositChecks.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -14,21 +14,36 @@
 #include "arches/schema/ConfigurationIO.h"
 #include "arches/schema/ConfigurationValidator.h"
 
+namespace {
+
+// Supports with two touching pairs have V = x√(3 − x²)/12 (x the free edge), whose maximum
+// σ³/8 collects a 1/√ spike; it is counted apart from the broad peak.
+constexpr double kSpike = 0.125, kSpikeWidth = 5e-4, kBin = 0.0025;
+
+struct Summary {
+  std::vector<double> phi, volumes, profile;
+  std::size_t profile_files = 0;
+};
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"arches-deposit-check: invariants and structure of generator output"};
   std::vector<std::string> files;
   double tolerance = 1e-9, margin_bottom = 6, margin_top = 6, dz = 1, bandwidth = 0.003;
-  bool profile = false;
+  bool profile = false, histogram = false;
   app.add_option("files", files, "length-delimited Configuration files")->required()->check(CLI::ExistingFile);
   app.add_option("--tolerance", tolerance, "overlap/contact tolerance as a fraction of σ")->capture_default_str();
   app.add_option("--bottom", margin_bottom, "bulk slab starts this far above the floor (σ)")->capture_default_str();
   app.add_option("--top", margin_top, "bulk slab ends this far below the top sphere centre (σ)")->capture_default_str();
   app.add_option("--dz", dz, "slab thickness of the φ(z) profile (σ)")->capture_default_str();
   app.add_option("--bandwidth", bandwidth, "Gaussian kernel width of the smoothed tetrahedron-volume mode (σ³)")->capture_default_str();
-  app.add_flag("--profile", profile, "print φ(z)");
+  app.add_flag("--profile", profile, "print φ(z), averaged over the files");
+  app.add_flag("--histogram", histogram, "print the pooled tetrahedron-volume histogram");
   CLI11_PARSE(app, argc, argv);
 
   int failures = 0;
+  Summary all;
   try {
     for (const auto& file : files) {
       for (const auto& c : arches::schema::readConfigurations(file)) {
@@ -38,23 +53,13 @@ int main(int argc, char** argv) {
         const double top = arches::generator::topHeight(c);
         const double s = c.diameter();
         const double phi = arches::generator::packingFraction(c, margin_bottom * s, top - margin_top * s);
-        auto volumes = arches::generator::tetrahedronVolumes(c);
-        // Supports with two touching pairs have V = x√(3 − x²)/12 (x the free edge), whose
-        // maximum σ³/8 collects a 1/√ spike; the spike is reported apart from the broad peak.
+        const auto volumes = arches::generator::tetrahedronVolumes(c);
         std::size_t spike = 0, above = 0;
-        std::vector<double> histogram(68, 0.0);
         for (double v : volumes) {
           above += v > 1.0 / 6 + 1e-12;
-          spike += v > 0.125 - 5e-4 && v <= 0.125 + 1e-12;
-          histogram[std::min<std::size_t>(histogram.size() - 1, static_cast<std::size_t>(v / 0.0025))] += 1;
+          spike += v > kSpike - kSpikeWidth && v <= kSpike + 1e-12;
         }
-        const std::vector<double>& smooth = volumes;
-        double mode = 0, best = -1;
-        for (double x = 0; x <= 1.0 / 6; x += 1e-4) {
-          double density = 0;
-          for (double v : smooth) density += std::exp(-0.5 * (v - x) * (v - x) / (bandwidth * bandwidth));
-          if (density > best) best = density, mode = x;
-        }
+        const double mode = arches::generator::smoothedMode(volumes, bandwidth, 0, 1.0 / 6, 1e-4);
         const double vmax = volumes.empty() ? 0 : *std::max_element(volumes.begin(), volumes.end());
         std::printf("file=%s run=%s n=%d base=%d top=%.3f\n", file.c_str(), c.run_id().c_str(), c.positions_size() / 3,
                     c.base_positions_size() / 3, top);
@@ -65,21 +70,39 @@ int main(int argc, char** argv) {
                     inv.outside_box, inv.non_finite);
         std::printf("  alpha: p0=%zu p1=%zu p2=%zu p3=%zu  Z=%.6f\n", ms.count[0], ms.count[1], ms.count[2], ms.count[3], ms.meanZ());
         std::printf("  bulk_phi[%.1f, %.1f]=%.5f\n", margin_bottom * s, top - margin_top * s, phi);
-        std::printf("  tetra: count=%zu smoothed_mode=%.4f max=%.6f above_sigma3/6=%zu in[1/8-5e-4,1/8]=%zu (%.2f%%)\n", volumes.size(),
-                    mode, vmax, above, spike, volumes.empty() ? 0.0 : 100.0 * static_cast<double>(spike) / static_cast<double>(volumes.size()));
-        if (profile) {
-          for (std::size_t k = 0; k < histogram.size(); ++k)
-            std::printf("  tetra_hist %.4f %.0f\n", (static_cast<double>(k) + 0.5) * 0.0025, histogram[k]);
-          const auto slabs = static_cast<std::size_t>(std::ceil((top + s) / dz));
-          const auto prof = arches::generator::packingFractionProfile(c, 0, dz * s, slabs);
-          for (std::size_t k = 0; k < prof.size(); ++k) std::printf("  phi_z %.2f %.5f\n", (static_cast<double>(k) + 0.5) * dz * s, prof[k]);
-        }
+        std::printf("  tetra: count=%zu smoothed_mode=%.4f max=%.6f above_sigma3/6=%zu near_sigma3/8=%zu (%.2f%%)\n",
+                    volumes.size(), mode, vmax, above, spike,
+                    volumes.empty() ? 0.0 : 100.0 * static_cast<double>(spike) / static_cast<double>(volumes.size()));
         failures += !inv.ok() || ms.count[0] != static_cast<std::size_t>(c.positions_size() / 3) || above != 0;
+        all.phi.push_back(phi);
+        all.volumes.insert(all.volumes.end(), volumes.begin(), volumes.end());
+        if (profile) {
+          const auto prof = arches::generator::packingFractionProfile(c, 0, dz * s, static_cast<std::size_t>(std::ceil((top + s) / (dz * s))));
+          if (prof.size() > all.profile.size()) all.profile.resize(prof.size(), 0.0);
+          for (std::size_t k = 0; k < prof.size(); ++k) all.profile[k] += prof[k];
+          ++all.profile_files;
+        }
       }
     }
   } catch (const std::exception& e) {
     spdlog::error("arches-deposit-check: {}", e.what());
     return 2;
   }
+  double mean = 0, var = 0;
+  for (double p : all.phi) mean += p / static_cast<double>(all.phi.size());
+  for (double p : all.phi) var += (p - mean) * (p - mean);
+  const double sd = all.phi.size() > 1 ? std::sqrt(var / static_cast<double>(all.phi.size() - 1)) : 0.0;
+  std::printf("pooled: configurations=%zu bulk_phi mean=%.5f sd=%.5f min=%.5f max=%.5f\n", all.phi.size(), mean, sd,
+              *std::min_element(all.phi.begin(), all.phi.end()), *std::max_element(all.phi.begin(), all.phi.end()));
+  std::printf("pooled: tetra count=%zu smoothed_mode=%.4f (bandwidth %.4f)\n", all.volumes.size(),
+              arches::generator::smoothedMode(all.volumes, bandwidth, 0, 1.0 / 6, 1e-4), bandwidth);
+  if (histogram) {
+    std::vector<std::size_t> h(static_cast<std::size_t>(std::ceil(1.0 / 6 / kBin)), 0);
+    for (double v : all.volumes) ++h[std::min(h.size() - 1, static_cast<std::size_t>(v / kBin))];
+    for (std::size_t k = 0; k < h.size(); ++k) std::printf("  tetra_hist %.5f %zu\n", (static_cast<double>(k) + 0.5) * kBin, h[k]);
+  }
+  for (std::size_t k = 0; k < all.profile.size(); ++k)
+    std::printf("  phi_z %.2f %.5f\n", (static_cast<double>(k) + 0.5) * dz, all.profile[k] / static_cast<double>(all.profile_files));
+  std::printf("verdict: %s\n", failures == 0 ? "PASS" : "FAIL");
   return failures == 0 ? 0 : 1;
 }

@@ -41,6 +41,10 @@ double topHeight(const v1::Configuration& config);
 // (minimum images), in units of σ³.
 std::vector<double> tetrahedronVolumes(const v1::Configuration& config);
 
+// Mode of a Gaussian kernel density estimate (width `bandwidth`) on a grid of `step` over
+// [lo, hi]: the peak of a distribution without the noise of its tallest narrow bin.
+double smoothedMode(const std::vector<double>& values, double bandwidth, double lo, double hi, double step);
+
 // Count of spheres in state α = 0..3 (how many of its supports it also supports); floor and
 // unstable spheres are left out. ⟨Z⟩ = 6 − ⟨α⟩.
 struct MutualSupport {
