@@ -72,23 +72,21 @@ AxisResult MainAxis::sweep(std::span<const Vec3> points, double sigma) {
   Vec3 sum = Vec3::Zero();
   for (std::size_t a = 0; a < b; ++a) {
     const Eigen::Vector2d pa = rel_[a].head<2>();
-    order_.clear();
-    dir_.resize(b);
+    rays_.clear();
     for (std::size_t x = 0; x < b; ++x) {
       if (x == a) continue;
-      dir_[x] = rel_[x].head<2>() - pa;
+      const Eigen::Vector2d d = rel_[x].head<2>() - pa;
       // Directly above or below a in projection: every triangle with this edge is vertical.
-      if (dir_[x].x() == 0 && dir_[x].y() == 0) continue;
-      order_.push_back(static_cast<std::int32_t>(x));
+      if (d.x() == 0 && d.y() == 0) continue;
+      rays_.push_back({d, half(d), static_cast<std::int32_t>(x)});
     }
-    const auto m = static_cast<std::int32_t>(order_.size());
+    const auto m = static_cast<std::int32_t>(rays_.size());
     if (m < 2) continue;
-    std::sort(order_.begin(), order_.end(), [this](std::int32_t u, std::int32_t v) {
-      const int hu = half(dir_[u]), hv = half(dir_[v]);
-      if (hu != hv) return hu < hv;
-      return cross2(dir_[u], dir_[v]) > 0;
+    std::sort(rays_.begin(), rays_.end(), [](const Ray& u, const Ray& v) {
+      if (u.half != v.half) return u.half < v.half;
+      return cross2(u.d, v.d) > 0;
     });
-    const auto d = [this, m](std::int32_t k) -> const Eigen::Vector2d& { return dir_[order_[k % m]]; };
+    const auto d = [this, m](std::int32_t k) -> const Eigen::Vector2d& { return rays_[k % m].d; };
     const auto same_ray = [&](std::int32_t k, std::int32_t j) {
       return cross2(d(k), d(j)) == 0 && d(k).dot(d(j)) > 0;
     };
@@ -97,6 +95,7 @@ AxisResult MainAxis::sweep(std::span<const Vec3> points, double sigma) {
     for (std::int32_t k = m - 2; k >= 0; --k) group_end_[k] = same_ray(k, k + 1) ? group_end_[k + 1] : k + 1;
     std::int32_t start = 0;
     std::int32_t j = 1;
+    Vec3 weighted = Vec3::Zero();  // Σ_c L(a, c) p_c, crossed with p_a once at the end
     for (std::int32_t k = 0; k < m; ++k) {
       if (k == 0 || !same_ray(k - 1, k)) start = k;
       // Sweep the window (θ_k, θ_k + π): everything after k that is on k's ray or strictly
@@ -112,8 +111,9 @@ AxisResult MainAxis::sweep(std::span<const Vec3> points, double sigma) {
         }
       }
       const std::int32_t left = j - group_end_[k];
-      if (left > 0) sum += static_cast<double>(left) * rel_[a].cross(rel_[order_[k]]);
+      if (left > 0) weighted += static_cast<double>(left) * rel_[rays_[k].index];
     }
+    sum += rel_[a].cross(weighted);
   }
   return finish(0.5 * sum, sigma, false);
 }

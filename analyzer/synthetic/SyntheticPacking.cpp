@@ -68,10 +68,17 @@ v1::Configuration makeSyntheticPacking(const SyntheticPackingOptions& o) {
     chain.assign(1, start);
     std::int32_t tip = start;
     while (unit(rng) < o.chain_continue) {
+      // A random free lattice neighbour; the chain ends when it is boxed in.
       const int layer = tip / per_layer, s = tip % per_layer;
-      const auto& st = steps[static_cast<std::size_t>(unit(rng) * 4) % 4];
-      const std::int32_t next = site_id(layer, s % nl + st[0], s / nl + st[1]);
-      if (next >= n || degree[next] != 0 || std::find(chain.begin(), chain.end(), next) != chain.end()) break;
+      std::int32_t free[4];
+      int n_free = 0;
+      for (const auto& st : steps) {
+        const std::int32_t cand = site_id(layer, s % nl + st[0], s / nl + st[1]);
+        if (cand < n && degree[cand] == 0 && std::find(chain.begin(), chain.end(), cand) == chain.end())
+          free[n_free++] = cand;
+      }
+      if (n_free == 0) break;
+      const std::int32_t next = free[static_cast<int>(unit(rng) * n_free) % n_free];
       link(tip, next);
       chain.push_back(next);
       tip = next;

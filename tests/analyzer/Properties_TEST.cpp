@@ -25,7 +25,8 @@ std::vector<v1::Configuration> randomPackings() {
     o.n_mobile = 300 + 150 * static_cast<std::int32_t>(seed);
     o.box = seed % 2 ? 6.0 : 4.0;
     o.chain_continue = 0.4 + 0.08 * static_cast<double>(seed);
-    o.unstable = 0.02;
+    o.chain_start = 0.5 + 0.07 * static_cast<double>(seed);
+    o.unstable = 0.05;
     o.seed = seed;
     out.push_back(makeSyntheticPacking(o));
   }

@@ -48,9 +48,14 @@ class MainAxis {
  private:
   AxisResult finish(const Vec3& sum, double sigma, bool sampled) const;
 
+  // Projected direction from the current apex to another base particle.
+  struct Ray {
+    Eigen::Vector2d d;
+    std::int32_t half;  // 0 for angles in [0, π), 1 for [π, 2π)
+    std::int32_t index;
+  };
   std::vector<Vec3> rel_;
-  std::vector<std::int32_t> order_;
-  std::vector<Eigen::Vector2d> dir_;
+  std::vector<Ray> rays_;
   std::vector<std::int32_t> group_end_;
 };
 
