@@ -1,0 +1,2 @@
+add_executable(bench_generator SequentialDeposit_BENCH.cpp)
+target_link_libraries(bench_generator PRIVATE arches_generator benchmark::benchmark arches_warnings)
