@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "arches/generator/DropAndRoll.h"
+#include "arches/generator/Random.h"
 #include "arches/generator/SupportForces.h"
 
 using namespace arches::generator;
@@ -256,4 +257,44 @@ TEST(DropAndRoll, RejectsBadArguments) {
   CellList c(Box{6, 6}, 1.0);
   EXPECT_THROW(DropAndRoll(p, c, DropAndRollOptions{0.0, 10}, 1), InvalidGeometry);
   EXPECT_THROW(Packing(Box{1.5, 6}, 1.0), InvalidGeometry);
+}
+
+TEST(DropAndRoll, FuzzNearDegenerateSupportTriples) {
+  // Frozen triples in near-degenerate arrangements (nearly collinear, nearly coincident gaps,
+  // pairs nearly 2σ apart, stacked), and drops aimed exactly or nearly at their centres,
+  // midpoints and centroid; the mover must always come to rest without overlap.
+  Random rng(2024);
+  int trials = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    const double eps = std::pow(10.0, -14 + 12 * rng.uniform());
+    std::vector<Vec3> q;
+    const Vec3 c(rng.uniform(0, 6), rng.uniform(0, 6), 0.5);
+    switch (trial % 4) {
+      case 0:  // touching row, middle sphere nudged off the line
+        q = {c, c + Vec3(1, 0, 0), c + Vec3(2, eps, 0)};
+        break;
+      case 1:  // a pair almost 2σ apart with a third just off their midpoint
+        q = {c, c + Vec3(2 - eps, 0, 0), c + Vec3(1, 1 + eps, 0)};
+        break;
+      case 2:  // a stack beside a floor sphere: vertical axes
+        q = {c, c + Vec3(0, 0, 1), c + Vec3(1 + eps, 0, 0)};
+        break;
+      default:  // a pocket with one gap opened by eps
+        q = pocket(c.x(), c.y());
+        q[0] += Vec3(eps, 0, 0);
+        break;
+    }
+    Scene s(q, Box{6, 6}, static_cast<std::uint64_t>(trial));
+    const Vec3 targets[] = {q[0], q[1], q[2], (q[0] + q[1]) / 2, (q[1] + q[2]) / 2, (q[0] + q[1] + q[2]) / 3};
+    const Vec3 aim = targets[trial % 6] + Vec3(eps * (rng.uniform() - 0.5), eps * (rng.uniform() - 0.5), 0);
+    const int id = s.drop(Vec3(aim.x(), aim.y(), 6));
+    const auto r = s.engine.move(id);
+    expectRestingWell(s, id, r);
+    if (::testing::Test::HasFailure()) {
+      ADD_FAILURE() << "trial " << trial << " eps " << eps;
+      return;
+    }
+    ++trials;
+  }
+  EXPECT_EQ(trials, 3000);
 }
