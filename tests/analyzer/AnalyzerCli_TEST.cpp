@@ -1,5 +1,6 @@
 // arches-analyzer analyze as a user runs it: good files, every kind of bad file, exit codes.
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <fstream>
@@ -29,7 +30,11 @@ std::string slurp(const std::string& path) {
   return s.str();
 }
 
-std::string temp(const std::string& name) { return ::testing::TempDir() + "arches_cli_" + name; }
+// Unique per test and process: ctest runs the tests of this file in parallel.
+std::string temp(const std::string& name) {
+  return ::testing::TempDir() + "arches_cli_" + ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" +
+         std::to_string(::getpid()) + "_" + name;
+}
 
 CliRun run(const std::string& args) {
   const std::string out = temp("stdout"), err = temp("stderr");
