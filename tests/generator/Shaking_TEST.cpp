@@ -104,7 +104,7 @@ TEST(Shaking, EveryEmittedConfigurationSatisfiesTheInvariants) {
       EXPECT_DOUBLE_EQ(c.generation().amplitude(), p.amplitude);
       EXPECT_EQ(c.generation().parameters().at("drop_path_budget"), "0.20000000000000001");
       EXPECT_EQ(c.generation().parameters().at("mc_sweeps"), "60");
-      EXPECT_NO_THROW(arches::validate(c));
+      EXPECT_NO_THROW(arches::schema::validate(c));
       const InvariantReport inv = checkInvariants(c, kTolerance);
       EXPECT_EQ(inv.non_finite, 0u);
       EXPECT_EQ(inv.outside_box, 0u);
@@ -196,7 +196,7 @@ TEST(Shaking, ResumeThroughFilesCutsBackWhatFollowedTheCheckpoint) {
   }
   EXPECT_EQ(slurp(pb), slurp(ref_pb));
   EXPECT_EQ(slurp(csv), slurp(ref_csv));
-  EXPECT_EQ(arches::readConfigurations(pb).size(), 5u);
+  EXPECT_EQ(arches::schema::readConfigurations(pb).size(), 5u);
 }
 
 TEST(Shaking, CheckpointRejectsOtherParametersAndDamage) {
@@ -216,9 +216,14 @@ TEST(Shaking, CheckpointRejectsOtherParametersAndDamage) {
 }
 
 // PHYSICS.md §2: arches (α > 0) come from spheres rolling on still-unstable neighbours with a
-// bounded path; with δ = ∞ each sphere settles fully in its turn, a sequential deposit.
+// bounded path; with δ = ∞ each sphere settles fully in its turn, bottom-up, which is a
+// sequential deposit. That limit holds when the expansion leaves gaps between the spheres (no
+// compression here): after a long compression a lower sphere can also be wedged under an
+// unstable one above it, which gives some α > 0 even at δ = ∞ (docs/shaking.md).
 TEST(Shaking, MutualStabilisationNeedsABoundedPath) {
   ShakingParameters bounded = smallRun(5);
+  bounded.amplitude = 0.3;
+  bounded.compression.sweeps = 0;
   bounded.cycles = 3;
   ShakingParameters unbounded = bounded;
   unbounded.settle.path_budget = std::numeric_limits<double>::infinity();
