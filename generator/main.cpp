@@ -82,8 +82,8 @@ int main(int argc, char** argv) {
       if (!json.empty()) arches::generator::writeJsonFile(json, c);
     };
     const auto result = arches::generator::runSequential(params, sink, progress, progress_every);
-    spdlog::info("done: {} base spheres (coverage {:.4f}), {} mobile, {} unstable, {} segments; wrote {}", result.packing.baseCount(),
-                 result.base.coverage, result.packing.mobileCount(), result.unstable, result.segments, output);
+    spdlog::info("done: {} base spheres (coverage {:.4f}), {} mobile, {} unstable, {} segments ({} degenerate); wrote {}", result.packing.baseCount(),
+                 result.base.coverage, result.packing.mobileCount(), result.unstable, result.segments, result.degenerate, output);
     if (streamer && !streamer->finish().complete) return kExitFailure;
     return result.unstable == 0 ? 0 : kExitFailure;
   } catch (const arches::generator::InvalidGeometry& e) {

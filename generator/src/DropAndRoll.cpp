@@ -131,7 +131,8 @@ DropAndRoll::Segment DropAndRoll::fall(int self, const Vec3& p, const std::vecto
 }
 
 DropAndRoll::Segment DropAndRoll::roll(int self, const Vec3& p, const std::vector<Contact>& contacts,
-                                       const std::vector<int>& rolling_on, const SupportForces& forces, double budget) {
+                                       const std::vector<int>& rolling_on, const SupportForces& forces, double budget,
+                                       int& degenerate) {
   auto other_normals_ok = [&](const Vec3& direction) {
     for (std::size_t k = 0; k < contacts.size(); ++k) {
       if (std::find(rolling_on.begin(), rolling_on.end(), static_cast<int>(k)) != rolling_on.end()) continue;
@@ -156,7 +157,8 @@ DropAndRoll::Segment DropAndRoll::roll(int self, const Vec3& p, const std::vecto
       // Degenerate pair (vertical axis or touching at 2σ): roll on the stronger support alone.
       const int stronger = forces.force[static_cast<std::size_t>(rolling_on[0])] >= forces.force[static_cast<std::size_t>(rolling_on[1])]
                                ? rolling_on[0] : rolling_on[1];
-      return roll(self, p, contacts, {stronger}, forces, budget);
+      ++degenerate;
+      return roll(self, p, contacts, {stronger}, forces, budget, degenerate);
     }
     path = *circle;
   }
@@ -244,8 +246,9 @@ TurnResult DropAndRoll::move(int id, double budget) {
         return forces.force[static_cast<std::size_t>(a)] > forces.force[static_cast<std::size_t>(b)];
       });
       rolling_on.resize(2);
+      ++result.degenerate;
     }
-    const Segment seg = rolling_on.empty() ? fall(id, p, contacts, remaining) : roll(id, p, contacts, rolling_on, forces, remaining);
+    const Segment seg = rolling_on.empty() ? fall(id, p, contacts, remaining) : roll(id, p, contacts, rolling_on, forces, remaining, result.degenerate);
     p = packing_.wrap(seg.end);
     result.path_length += seg.length;
     remaining -= seg.length;

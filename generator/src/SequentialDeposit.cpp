@@ -59,7 +59,7 @@ std::string defaultRunId(const SequentialParameters& p) {
 DepositResult runSequentialDeposit(const SequentialParameters& params, const DepositProgress& progress,
                                    std::size_t progress_every) {
   check(params);
-  DepositResult result{Packing(params.box, params.sigma), {}, {}, 0, 0, 0.0};
+  DepositResult result{Packing(params.box, params.sigma), {}, {}, 0, 0, 0, 0.0};
   Packing& packing = result.packing;
   result.base = buildBase(packing, params.base, deriveSeed(params.seed, kBaseStream));
   CellList cells(params.box, params.sigma);
@@ -81,6 +81,7 @@ DepositResult runSequentialDeposit(const SequentialParameters& params, const Dep
     result.supports.push_back(turn.supports);
     result.unstable += turn.status != TurnStatus::Stable;
     result.segments += static_cast<std::size_t>(turn.segments);
+    result.degenerate += static_cast<std::size_t>(turn.degenerate);
     result.path_length += turn.path_length;
     top = std::max(top, packing.position(id).z());
     if (progress && progress_every > 0 && ((k + 1) % progress_every == 0 || k + 1 == params.n)) progress(k + 1, params.n);

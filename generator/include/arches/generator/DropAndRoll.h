@@ -49,6 +49,9 @@ struct TurnResult {
   SupportIds supports{kUnstable, kUnstable, kUnstable};
   double path_length = 0;  // in units of length (σ = packing.sigma())
   int segments = 0;
+  // Segments that met a degenerate active set (rank-deficient triple, or a pair with a vertical
+  // axis or 2σ apart) and rolled on the strongest supports instead: counted to show they are rare.
+  int degenerate = 0;
 };
 
 class DropAndRoll {
@@ -78,7 +81,7 @@ class DropAndRoll {
 
   Segment fall(int self, const Vec3& p, const std::vector<Contact>& contacts, double budget) const;
   Segment roll(int self, const Vec3& p, const std::vector<Contact>& contacts, const std::vector<int>& rolling_on,
-               const SupportForces& forces, double budget);
+               const SupportForces& forces, double budget, int& degenerate);
   // Moves p so that it sits at exactly σ from every listed sphere (z = σ/2 for the floor).
   Vec3 snap(Vec3 p, const std::vector<Contact>& constraints) const;
   SupportIds supportsFrom(const std::vector<Contact>& contacts, const SupportForces& forces) const;
