@@ -33,8 +33,8 @@ void BridgeFinder::compute(const ConfigurationView& view, const SupportGraph& gr
     }
   }
 
-  // Roots in order of their smallest member (the ascending scan meets that member first), then
-  // a stable sort by size gives "largest first, ties by smallest member".
+  // Each root with its smallest member (the ascending scan meets that member first), then sorted
+  // "largest first, ties by smallest member".
   roots_.clear();
   root_label_.resize(n);
   for (std::int32_t i = 0; i < n; ++i) parent_[i] = find(i);
@@ -44,11 +44,15 @@ void BridgeFinder::compute(const ConfigurationView& view, const SupportGraph& gr
     const std::int32_t r = parent_[i];
     if (!seen[r]) {
       seen[r] = 1;
+      root_label_[r] = static_cast<std::uint32_t>(i);  // smallest member, until labels are known
       roots_.push_back(r);
     }
   }
-  std::stable_sort(roots_.begin(), roots_.end(),
-                   [this](std::int32_t a, std::int32_t b) { return comp_size_[a] > comp_size_[b]; });
+  // std::sort on a total order (no ties left) instead of stable_sort, which would allocate.
+  std::sort(roots_.begin(), roots_.end(), [this](std::int32_t a, std::int32_t b) {
+    if (comp_size_[a] != comp_size_[b]) return comp_size_[a] > comp_size_[b];
+    return root_label_[a] < root_label_[b];
+  });
   const auto nb = static_cast<std::uint32_t>(roots_.size());
   member_offsets_.resize(nb + 1);
   member_offsets_[0] = 0;

@@ -2,7 +2,10 @@
 // main axis against its sampled estimate (cost and direction error) on large bases.
 #include <sys/resource.h>
 
+#include <atomic>
 #include <cmath>
+#include <cstdlib>
+#include <new>
 #include <numbers>
 #include <random>
 #include <vector>
@@ -12,6 +15,24 @@
 #include "SyntheticPacking.h"
 #include "arches/analyzer/Analyzer.h"
 #include "arches/analyzer/MainAxis.h"
+
+// Every heap allocation of the process is counted, so the benchmark can report how many one
+// analysis makes once the Analyzer and its output message are warm.
+namespace {
+std::atomic<std::uint64_t> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size ? size : 1)) return p;
+  throw std::bad_alloc();
+}
+// GCC cannot see that these replace the global pair and warns of new/free mismatch.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
 
 namespace {
 
@@ -53,6 +74,10 @@ void run(benchmark::State& state, const v1::AnalysisRequest& request) {
   const v1::Configuration config = packingOf(state.range(0));
   Analyzer analyzer;
   v1::Analysis out;
+  analyzer.analyze(config, request, out);  // warm-up: buffers and sub-messages reach full size
+  const std::uint64_t before = g_allocations.load();
+  analyzer.analyze(config, request, out);
+  state.counters["allocs_per_call"] = static_cast<double>(g_allocations.load() - before);
   for (auto _ : state) {
     analyzer.analyze(config, request, out);
     benchmark::DoNotOptimize(out.n_bridges());
