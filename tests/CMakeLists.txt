@@ -6,7 +6,7 @@ function(arches_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "ARCHES_TEST_DATA=${PROJECT_SOURCE_DIR}/examples")
 endfunction()
 
-foreach(suite schema analyzer generator transport store pipeline)
+foreach(suite schema analyzer generator transport store pipeline figures)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)
     add_subdirectory(${suite})
   endif()

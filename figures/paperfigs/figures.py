@@ -1,0 +1,391 @@
+"""Figures 3-11 of Pugnaloni & Barker (Physica A 2004) drawn from store data: each function draws one
+figure and returns the numbers it plotted, which `save` writes beside the image as JSON."""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from .statistics import (bootstrap_exponent, histograms, mean_std, per_config_mean,  # noqa: E402
+                         pooled_histogram, power_law_fit, smoothed_mode)
+from .store import RunData  # noqa: E402
+
+COLOURS = ["tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown", "tab:pink"]
+MARKERS = ["o", "s", "^", "D", "v", "P", "X"]
+TETRA_MAX = 1.0 / 6.0   # σ³/6: supports on a horizontal equilateral triangle of side √2
+
+
+@dataclass
+class Options:
+    """Binning and fit ranges; the defaults are what docs/results.md uses."""
+    size_fit: tuple[float, float] = (2, 20)        # p(n) fit range in n
+    inertia_fit: tuple[float, float] = (5, 20)     # M(n), "large bridges"
+    sharpness_fit: tuple[float, float] = (5, 20)   # sharpness(n), "large bridges"
+    theta_bin_deg: float = 5.0
+    slab: float = 5.0                              # height slab for Figs. 8 and 9 (σ)
+    tetra_bins: int = 40
+    sizes_by_theta: tuple[int, ...] = (2, 3, 4, 8, 9)
+    bootstrap: int = 200
+    formats: tuple[str, ...] = ("png", "pdf")
+
+
+def _style(i: int) -> dict:
+    return {"color": COLOURS[i % len(COLOURS)], "marker": MARKERS[i % len(MARKERS)]}
+
+
+def _series_base(run: RunData) -> dict:
+    return {"run_id": run.run_id, "label": run.label, "kind": run.kind, "amplitude": run.amplitude,
+            "configurations": run.configurations}
+
+
+def _list(a) -> list:
+    return [None if (isinstance(v, float) and math.isnan(v)) else v for v in np.asarray(a, dtype=float).tolist()]
+
+
+def save(fig, data: dict, out: Path, name: str, options: Options) -> list[Path]:
+    out.mkdir(parents=True, exist_ok=True)
+    written = []
+    for fmt in options.formats:
+        path = out / f"{name}.{fmt}"
+        fig.savefig(path, dpi=150 if fmt == "png" else None, bbox_inches="tight")
+        written.append(path)
+    plt.close(fig)
+    data = {"figure": name, **data}
+    path = out / f"{name}.json"
+    path.write_text(json.dumps(jsonable(data), indent=1, allow_nan=False))
+    written.append(path)
+    return written
+
+
+def jsonable(v):
+    """NaN and inf become null (JSON has no NaN); numpy scalars become Python numbers."""
+    if isinstance(v, dict):
+        return {str(k): jsonable(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [jsonable(x) for x in v]
+    if isinstance(v, np.ndarray):
+        return jsonable(v.tolist())
+    if isinstance(v, (np.integer,)):
+        return int(v)
+    if isinstance(v, (float, np.floating)):
+        return float(v) if math.isfinite(v) else None
+    return v
+
+
+def _shaken(runs: list[RunData]) -> list[RunData]:
+    return [r for r in runs if r.kind != "sequential"]
+
+
+def _reference_line(ax, x_range, exponent: float, anchor: tuple[float, float], label: str):
+    """The paper's power law drawn through an anchor point, for comparison with our fits."""
+    x = np.array(x_range, dtype=float)
+    ax.plot(x, anchor[1] * (x / anchor[0]) ** exponent, color="0.4", lw=1.2, ls="-", label=label, zorder=0)
+
+
+# Fig. 3 ------------------------------------------------------------------------------------------
+def fig03_p_alpha(runs: list[RunData], out: Path, o: Options) -> dict:
+    shaken = _shaken(runs)
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    width = 0.8 / max(len(shaken), 1)
+    series = []
+    for i, run in enumerate(shaken):
+        mean, std, _ = mean_std(run.p_alpha)
+        x = np.arange(4) + (i - (len(shaken) - 1) / 2) * width
+        ax.bar(x, mean, width, yerr=std, capsize=3, color=COLOURS[i % len(COLOURS)], label=run.label)
+        series.append({**_series_base(run), "x": [0, 1, 2, 3], "y": _list(mean), "yerr": _list(std)})
+    ax.set_xticks(range(4))
+    ax.set_xlabel("α (mutually stabilising supports)")
+    ax.set_ylabel("p(α)")
+    ax.set_title("Fig. 3: state of mutual stability")
+    ax.legend(frameon=False)
+    data = {"quantity": "p(alpha): mean over configurations of configuration_results.p_alpha{0..3}",
+            "error": "standard deviation over configurations", "series": series}
+    save(fig, data, out, "fig03_p_alpha", o)
+    return data
+
+
+# Fig. 4 ------------------------------------------------------------------------------------------
+def size_distribution_matrix(run: RunData) -> tuple[np.ndarray, np.ndarray]:
+    """Sizes n and the K x sizes matrix of p(n) = n N(n) / N_tot per configuration."""
+    n = np.arange(run.size_counts.shape[1])
+    p = run.size_counts * n[None, :] / run.n_mobile
+    return n[1:], p[:, 1:]
+
+
+def fig04_size_distribution(runs: list[RunData], out: Path, o: Options) -> dict:
+    fig, ax = plt.subplots(figsize=(5.5, 4.2))
+    series = []
+    for i, run in enumerate(_shaken(runs)):
+        n, p = size_distribution_matrix(run)
+        mean, std, _ = mean_std(p)
+        keep = mean > 0
+        ax.errorbar(n[keep], mean[keep], yerr=std[keep], ls="none", ms=4, capsize=2, label=run.label, **_style(i))
+        fit = power_law_fit(n, mean, *o.size_fit)
+        if fit:
+            fit["exponent_bootstrap_std"], fit["bootstrap_resamples"] = bootstrap_exponent(n, p, *o.size_fit, True, o.bootstrap)
+            xs = np.array(o.size_fit, dtype=float)
+            ax.plot(xs, fit["prefactor"] * xs ** fit["exponent"], ls="--", color=COLOURS[i % len(COLOURS)], lw=1)
+        series.append({**_series_base(run), "x": _list(n[keep]), "y": _list(mean[keep]), "yerr": _list(std[keep]), "fit": fit})
+    if series and series[0]["fit"]:
+        f = series[0]["fit"]
+        _reference_line(ax, o.size_fit, -1.0, (o.size_fit[0], f["prefactor"] * o.size_fit[0] ** f["exponent"]), "paper: n^-1.0")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("bridge size n")
+    ax.set_ylabel("p(n) = n N(n) / N_tot")
+    ax.set_title(f"Fig. 4: size distribution (fits, dashed: n = {o.size_fit[0]:g}–{o.size_fit[1]:g})")
+    ax.legend(frameon=False, fontsize=8)
+    data = {"quantity": "p(n) = n N(n) / n_mobile per configuration (stabilised bridges), mean over configurations",
+            "error": "standard deviation over configurations; exponent uncertainty: bootstrap over configurations",
+            "series": series}
+    save(fig, data, out, "fig04_size_distribution", o)
+    return data
+
+
+# Figs. 5 and 6 -----------------------------------------------------------------------------------
+def _by_size(run: RunData, quantity: str) -> tuple[np.ndarray, np.ndarray]:
+    """Sizes n >= 2 present and the K x sizes matrix of the per-configuration mean of a bridge
+    descriptor over the bridges of that size with a defined main axis."""
+    b = run.bridges
+    use = b["axis_defined"] & ~np.isnan(b[quantity])
+    sizes = np.unique(b["size"][use])
+    return sizes, per_config_mean(b["config"][use], b[quantity][use], b["size"][use], sizes, run.configurations)
+
+
+def _descriptor_vs_size(runs, out, o, quantity, fit_range, paper_exponent, ylabel, title, name, paper_label):
+    fig, ax = plt.subplots(figsize=(5.5, 4.2))
+    series = []
+    for i, run in enumerate(_shaken(runs)):
+        sizes, m = _by_size(run, quantity)
+        mean, std, count = mean_std(m)
+        ax.errorbar(sizes, mean, yerr=std, ls="none", ms=4, capsize=2, label=run.label, **_style(i))
+        fit = power_law_fit(sizes, mean, *fit_range)
+        if fit:
+            fit["exponent_bootstrap_std"], fit["bootstrap_resamples"] = bootstrap_exponent(sizes, m, *fit_range, False, o.bootstrap)
+            xs = np.array(fit_range, dtype=float)
+            ax.plot(xs, fit["prefactor"] * xs ** fit["exponent"], ls="--", color=COLOURS[i % len(COLOURS)], lw=1)
+        series.append({**_series_base(run), "x": _list(sizes), "y": _list(mean), "yerr": _list(std),
+                       "configurations_with_size": _list(count), "fit": fit})
+    if series and series[0]["fit"]:
+        f = series[0]["fit"]
+        _reference_line(ax, fit_range, paper_exponent,
+                        (fit_range[0], f["prefactor"] * fit_range[0] ** f["exponent"]), paper_label)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("bridge size n")
+    ax.set_ylabel(ylabel)
+    ax.set_title(f"{title} (fits, dashed: n = {fit_range[0]:g}–{fit_range[1]:g})")
+    ax.legend(frameon=False, fontsize=8)
+    data = {"quantity": f"bridges.{quantity} of bridges with n >= 2 and a defined axis: per-configuration mean "
+                        "for each n, then mean over the configurations that have such bridges",
+            "error": "standard deviation over configurations; exponent uncertainty: bootstrap over configurations",
+            "series": series}
+    save(fig, data, out, name, o)
+    return data
+
+
+def fig05_inertia(runs, out, o):
+    return _descriptor_vs_size(runs, out, o, "inertia", o.inertia_fit, 1.9, "M (σ²)",
+                               "Fig. 5: moment of inertia about the main axis", "fig05_inertia", "paper: n^1.9")
+
+
+def fig06_sharpness(runs, out, o):
+    return _descriptor_vs_size(runs, out, o, "sharpness", o.sharpness_fit, -0.5, "sharpness",
+                               "Fig. 6: sharpness", "fig06_sharpness", "paper: n^-1/2")
+
+
+# Fig. 7 ------------------------------------------------------------------------------------------
+def _theta_deg(run: RunData) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    b = run.bridges
+    use = b["axis_defined"] & ~np.isnan(b["theta"])
+    return b["config"][use], np.degrees(b["theta"][use]), b["size"][use]
+
+
+def theta_edges(o: Options) -> np.ndarray:
+    return np.arange(0.0, 90.0 + 1e-9, o.theta_bin_deg)
+
+
+def fig07_theta(runs, out, o):
+    edges = theta_edges(o)
+    centres = 0.5 * (edges[1:] + edges[:-1])
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    series = []
+    for i, run in enumerate(_shaken(runs)):
+        config, theta, _ = _theta_deg(run)
+        h = histograms(config, theta, edges, run.configurations)
+        mean, std, _ = mean_std(h)
+        ax.errorbar(centres, mean, yerr=std, ms=4, capsize=2, lw=1, label=run.label, **_style(i))
+        per_config_theta = per_config_mean(config, theta, np.zeros_like(config), np.array([0]), run.configurations)[:, 0]
+        mt, st, kt = mean_std(per_config_theta)
+        series.append({**_series_base(run), "x": _list(centres), "y": _list(mean), "yerr": _list(std),
+                       "bridges": int(len(theta)), "mean_theta_deg": float(mt), "mean_theta_std_deg": float(st),
+                       "mean_theta_sem_deg": float(st / math.sqrt(kt)) if kt > 1 else None,
+                       "peak_theta_deg": smoothed_mode(theta, 3.0, 0.0, 90.0)})
+    ax.set_xlabel("θ (degrees from the vertical)")
+    ax.set_ylabel("probability density (1/degree)")
+    ax.set_title("Fig. 7: orientation of bridges (n ≥ 2)")
+    ax.set_xlim(0, 90)
+    ax.legend(frameon=False)
+    data = {"quantity": "density of bridges.theta (degrees) per configuration, n >= 2 with a defined axis; "
+                        f"bins of {o.theta_bin_deg:g} degrees; peak: maximum of a Gaussian KDE (3 degrees) of the pooled angles",
+            "error": "standard deviation over configurations", "series": series}
+    save(fig, data, out, "fig07_theta", o)
+    return data
+
+
+# Figs. 8 and 9 -----------------------------------------------------------------------------------
+def slab_edges(runs: list[RunData], o: Options) -> np.ndarray:
+    """Slabs from the floor up to the lowest free surface of all runs, so no slab is part empty."""
+    top = min(float(np.nanmin(r.free_surface_z)) for r in _shaken(runs)) if _shaken(runs) else o.slab
+    count = max(int(top // o.slab), 1)
+    return np.arange(count + 1) * o.slab
+
+
+def fig08_vertical(runs, out, o):
+    edges = slab_edges(runs, o)
+    centres = 0.5 * (edges[1:] + edges[:-1])
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    series = []
+    for i, run in enumerate(_shaken(runs)):
+        b = run.bridges
+        volume = run.box_lx * run.box_ly * o.slab
+        counts = np.zeros((run.configurations, len(centres)))
+        use = ~np.isnan(b["com_z"])
+        for c, z in zip(b["config"][use], b["com_z"][use]):
+            j = int(z // o.slab)
+            if 0 <= j < len(centres):
+                counts[c, j] += 1
+        mean, std, _ = mean_std(counts / volume)
+        ax.errorbar(centres, mean, yerr=std, ms=4, capsize=2, lw=1, label=run.label, **_style(i))
+        series.append({**_series_base(run), "x": _list(centres), "y": _list(mean), "yerr": _list(std)})
+    ax.set_xlabel("height of the centre of mass z (σ)")
+    ax.set_ylabel("bridges (n ≥ 2) per unit volume (σ⁻³)")
+    ax.set_title(f"Fig. 8: vertical distribution of bridges ({o.slab:g}σ slabs)")
+    ax.legend(frameon=False)
+    data = {"quantity": f"count of bridges (n >= 2) with com_z in [z0, z0 + {o.slab:g}) per configuration / (box_lx box_ly slab)",
+            "slab_edges": _list(edges), "error": "standard deviation over configurations", "series": series}
+    save(fig, data, out, "fig08_vertical", o)
+    return data
+
+
+def fig09_theta_vs_height(runs, out, o):
+    edges = slab_edges(runs, o)
+    centres = 0.5 * (edges[1:] + edges[:-1])
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    series = []
+    for i, run in enumerate(_shaken(runs)):
+        b = run.bridges
+        use = b["axis_defined"] & ~np.isnan(b["theta"]) & ~np.isnan(b["com_z"])
+        slab = np.floor(b["com_z"][use] / o.slab).astype(int)
+        m = per_config_mean(b["config"][use], np.degrees(b["theta"][use]), slab, np.arange(len(centres)), run.configurations)
+        mean, std, _ = mean_std(m)
+        ax.errorbar(centres, mean, yerr=std, ms=4, capsize=2, lw=1, label=run.label, **_style(i))
+        series.append({**_series_base(run), "x": _list(centres), "y": _list(mean), "yerr": _list(std)})
+    ax.set_xlabel("height of the centre of mass z (σ)")
+    ax.set_ylabel("mean θ (degrees)")
+    ax.set_title(f"Fig. 9: mean orientation against height ({o.slab:g}σ slabs)")
+    ax.legend(frameon=False)
+    data = {"quantity": "mean bridges.theta (degrees) of bridges (n >= 2, defined axis) with com_z in each slab, "
+                        "per configuration, then mean over configurations",
+            "slab_edges": _list(edges), "error": "standard deviation over configurations", "series": series}
+    save(fig, data, out, "fig09_theta_vs_height", o)
+    return data
+
+
+# Fig. 10 -----------------------------------------------------------------------------------------
+def tetra_edges(o: Options) -> np.ndarray:
+    return np.linspace(0.0, TETRA_MAX, o.tetra_bins + 1)
+
+
+def fig10_tetrahedra(runs, out, o):
+    edges = tetra_edges(o)
+    centres = 0.5 * (edges[1:] + edges[:-1])
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    series = []
+    for i, run in enumerate(runs):
+        h = histograms(run.tetra_config, run.tetra_volume, edges, run.configurations)
+        mean, std, _ = mean_std(h)
+        style = {"color": "black", "marker": None, "lw": 1.8} if run.kind == "sequential" else {**_style(i), "lw": 1, "ms": 3}
+        ax.plot(centres, mean, label=run.label, **style)
+        ax.fill_between(centres, mean - std, mean + std, color=style["color"], alpha=0.2, lw=0)
+        series.append({**_series_base(run), "x": _list(centres), "y": _list(mean), "yerr": _list(std),
+                       "tetrahedra": int(len(run.tetra_volume)),
+                       "peak_volume": smoothed_mode(run.tetra_volume, 0.003, 0.0, TETRA_MAX),
+                       "above_max": int(np.sum(run.tetra_volume > TETRA_MAX * (1 + 1e-9)))})
+    ax.axvline(TETRA_MAX, color="0.5", ls=":", lw=1)
+    ax.set_xlabel("tetrahedron volume V (σ³)")
+    ax.set_ylabel("probability density (σ⁻³)")
+    ax.set_title("Fig. 10: volume of the supporting tetrahedra")
+    ax.legend(frameon=False)
+    data = {"quantity": "density of spheres.tetra_volume (mobile spheres with three sphere supports) per configuration; "
+                        "peak: maximum of a Gaussian KDE (0.003 σ³) of the pooled volumes",
+            "error": "standard deviation over configurations (band)", "series": series}
+    save(fig, data, out, "fig10_tetrahedra", o)
+    return data
+
+
+# Fig. 11 -----------------------------------------------------------------------------------------
+def fig11_theta_by_size(runs, out, o):
+    shaken = _shaken(runs)
+    edges = theta_edges(o)
+    centres = 0.5 * (edges[1:] + edges[:-1])
+    fig, axes = plt.subplots(1, max(len(shaken), 1), figsize=(4.2 * max(len(shaken), 1), 3.8), sharey=True, squeeze=False)
+    series = []
+    for ax, run in zip(axes[0], shaken):
+        _, theta, size = _theta_deg(run)
+        overall, overall_err, total = pooled_histogram(theta, edges)
+        ax.plot(centres, overall, color="black", lw=1.8, label="all n ≥ 2")
+        entry = {**_series_base(run), "x": _list(centres), "overall": _list(overall), "overall_err": _list(overall_err),
+                 "overall_bridges": total, "by_size": {}}
+        for j, n in enumerate(o.sizes_by_theta):
+            d, e, count = pooled_histogram(theta[size == n], edges)
+            if count:
+                ax.errorbar(centres, d, yerr=e, ms=3, capsize=1.5, lw=0.8, label=f"n = {n} ({count})", **_style(j))
+            entry["by_size"][str(n)] = {"y": _list(d), "yerr": _list(e), "bridges": count,
+                                        "mean_theta_deg": float(np.mean(theta[size == n])) if count else None}
+        ax.set_title(run.label, fontsize=9)
+        ax.set_xlabel("θ (degrees)")
+        ax.set_xlim(0, 90)
+        ax.legend(frameon=False, fontsize=7)
+        series.append(entry)
+    axes[0][0].set_ylabel("probability density (1/degree)")
+    fig.suptitle("Fig. 11: orientation by bridge size", fontsize=10)
+    data = {"quantity": "density of bridges.theta (degrees) pooled over configurations, for each size and overall",
+            "error": "counting (Poisson) error of the pooled histogram: per-configuration histograms of one size "
+                     "are mostly empty", "series": series}
+    save(fig, data, out, "fig11_theta_by_size", o)
+    return data
+
+
+# Supplementary: approach to and stay in the steady state ------------------------------------------
+def figS1_steady_state(runs, out, o, cycle_series: dict[str, Path] | None = None):
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(6.5, 5.5), sharex=True)
+    series = []
+    for i, run in enumerate(_shaken(runs)):
+        colour = COLOURS[i % len(COLOURS)]
+        csv = (cycle_series or {}).get(run.run_id)
+        if csv and Path(csv).is_file():
+            table = np.genfromtxt(csv, delimiter=",", names=True)
+            a1.plot(table["cycle"], table["phi"], color=colour, lw=0.4, alpha=0.5)
+            a2.plot(table["cycle"], table["z_mean"], color=colour, lw=0.4, alpha=0.5)
+        a1.plot(run.cycle, run.phi, ls="none", label=run.label, **_style(i), ms=3)
+        a2.plot(run.cycle, run.z_eq1, ls="none", **_style(i), ms=3)
+        series.append({**_series_base(run), "cycle": _list(run.cycle), "phi_bulk": _list(run.phi), "z_eq1": _list(run.z_eq1),
+                       "cycle_series_csv": str(csv) if csv else None})
+    a1.set_ylabel("φ (bulk)")
+    a2.set_ylabel("⟨Z⟩ (Eq. 1)")
+    a2.set_xlabel("shaking cycle")
+    a1.set_title("Stored configurations (markers) and the generator's per-cycle series (lines)", fontsize=9)
+    a1.legend(frameon=False, fontsize=8)
+    data = {"quantity": "phi_bulk and z_mean_eq1 of every stored configuration against its cycle; lines: the "
+                        "generator's per-cycle CSV (its own bulk slab) when given", "series": series}
+    save(fig, data, out, "figS1_steady_state", o)
+    return data

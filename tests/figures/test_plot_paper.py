@@ -1,0 +1,299 @@
+"""figures/plot_paper.py on the small preset's store database (made by the ctest fixture with
+scripts/paper-runs.sh --preset small): every figure is drawn with its series, and the plotted numbers
+agree with values recomputed here by independent SQL, mostly from the per-sphere and per-bridge rows
+rather than the per-configuration columns the tool reads."""
+
+import json
+import math
+import os
+import sqlite3
+import subprocess
+import sys
+import tempfile
+import unittest
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+TOOL = ROOT / "figures" / "plot_paper.py"
+DATA = Path(os.environ.get("ARCHES_SMALL_DATA", ""))
+DB = DATA / "arches.db"
+FIGURES = ["fig02_bridges", "fig03_p_alpha", "fig04_size_distribution", "fig05_inertia", "fig06_sharpness",
+           "fig07_theta", "fig08_vertical", "fig09_theta_vs_height", "fig10_tetrahedra", "fig11_theta_by_size",
+           "figS1_steady_state"]
+REL = 1e-9   # plotted and recomputed numbers are the same sums in another order
+
+
+def _sql_mean_std(values):
+    values = [v for v in values if v is not None]
+    k = len(values)
+    mean = sum(values) / k
+    std = math.sqrt(sum((v - mean) ** 2 for v in values) / (k - 1)) if k > 1 else 0.0
+    return mean, std
+
+
+@unittest.skipUnless(DB.is_file(), f"no small-preset database at '{DB}' (run through ctest)")
+class PlotPaper(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory(prefix="plot-paper-")
+        cls.out = Path(cls.tmp.name)
+        series = []
+        for p in ("phi0.560", "phi0.580", "phi0.595"):
+            series += ["--cycle-series", f"small-{p}={DATA / (p + '.pb.cycles.csv')}"]
+        cls.result = subprocess.run([sys.executable, str(TOOL), "--db", str(DB), "--out", str(cls.out),
+                                     "--bootstrap", "50", *series], capture_output=True, text=True, timeout=120)
+        cls.db = sqlite3.connect(f"file:{DB}?mode=ro", uri=True)
+        # SQLite's own degrees() needs its optional math functions; Python's is always there.
+        cls.db.create_function("degrees", 1, math.degrees, deterministic=True)
+        cls.runs = {r[0]: r for r in cls.db.execute("SELECT run_id, generation_kind, n_mobile, box_lx, box_ly FROM runs")}
+        cls.shaken = sorted(r for r, v in cls.runs.items() if v[1] == "shaken")
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.db.close()
+        cls.tmp.cleanup()
+
+    def fig(self, name):
+        return json.loads((self.out / f"{name}.json").read_text())
+
+    def series(self, name, run_id):
+        return next(s for s in self.fig(name)["series"] if s["run_id"] == run_id)
+
+    def assertClose(self, got, want, msg=None):
+        self.assertTrue(math.isclose(got, want, rel_tol=REL, abs_tol=1e-12), f"{msg}: plotted {got}, SQL {want}")
+
+    # --- what is drawn ---------------------------------------------------------------------------
+    def test_tool_succeeds_and_writes_every_figure_in_every_format(self):
+        self.assertEqual(self.result.returncode, 0, self.result.stderr)
+        for name in FIGURES:
+            for ext in ("png", "pdf", "json"):
+                path = self.out / f"{name}.{ext}"
+                self.assertTrue(path.is_file(), path)
+                self.assertGreater(path.stat().st_size, 500, path)
+            self.assertEqual((self.out / f"{name}.png").read_bytes()[:8], b"\x89PNG\r\n\x1a\n")
+            self.assertEqual((self.out / f"{name}.pdf").read_bytes()[:5], b"%PDF-")
+        for name in ("summary.json", "summary.md"):
+            self.assertTrue((self.out / name).is_file())
+
+    def test_every_figure_has_the_papers_series(self):
+        self.assertEqual(len(self.shaken), 3)
+        for name in ("fig03_p_alpha", "fig04_size_distribution", "fig05_inertia", "fig06_sharpness", "fig07_theta",
+                     "fig08_vertical", "fig09_theta_vs_height", "fig11_theta_by_size", "figS1_steady_state"):
+            runs = sorted(s["run_id"] for s in self.fig(name)["series"])
+            self.assertEqual(runs, self.shaken, name)
+        # Fig. 10 is the one with the sequential deposit beside the shaken runs.
+        runs = sorted(s["run_id"] for s in self.fig("fig10_tetrahedra")["series"])
+        self.assertEqual(runs, sorted(self.shaken + ["small-sequential"]))
+        for name in ("fig03_p_alpha", "fig04_size_distribution", "fig07_theta", "fig10_tetrahedra"):
+            for s in self.fig(name)["series"]:
+                self.assertTrue(len(s["x"]) > 0 and len(s["x"]) == len(s["y"]) == len(s["yerr"]), name)
+                self.assertTrue(any(y and y > 0 for y in s["y"]), name)
+
+    def test_fitted_exponents_are_finite_and_of_the_right_sign(self):
+        signs = {"fig04_size_distribution": -1, "fig05_inertia": +1, "fig06_sharpness": None}
+        for name, sign in signs.items():
+            for s in self.fig(name)["series"]:
+                fit = s["fit"]
+                self.assertIsNotNone(fit, f"{name} {s['run_id']}: no fit")
+                self.assertTrue(math.isfinite(fit["exponent"]), name)
+                self.assertGreaterEqual(fit["points"], 3)
+                if sign:
+                    self.assertEqual(math.copysign(1, fit["exponent"]), sign, f"{name} {s['run_id']}: {fit['exponent']}")
+
+    def test_fig2_draws_real_bridges_with_their_base(self):
+        panels = self.fig("fig02_bridges")["panels"]
+        self.assertIsNotNone(panels[0], "no two-sphere bridge picture")
+        self.assertEqual(panels[0]["size"], 2)
+        self.assertIsNotNone(panels[1], "no larger bridge picture")
+        self.assertGreater(panels[1]["size"], 2)
+        for p in panels:
+            row = self.db.execute("SELECT size, base_count, members, base FROM bridges WHERE analysis_id = ? AND "
+                                  "config_id = ? AND label = ?", (p["analysis_id"], p["config_id"], p["label"])).fetchone()
+            self.assertEqual((row[0], row[1]), (p["size"], p["base_count"]))
+            self.assertEqual(json.loads(row[2]), p["members"])
+            members = p["member_positions_unwrapped"]
+            # Unwrapped, every member touches another member and every base sphere touches a member.
+            for i, a in enumerate(members):
+                nearest = min(math.dist(a, b) for j, b in enumerate(members) if j != i)
+                self.assertAlmostEqual(nearest, 1.0, delta=1e-6)
+            for q in p["base_positions_unwrapped"]:
+                self.assertAlmostEqual(min(math.dist(q, a) for a in members), 1.0, delta=1e-6)
+
+    # --- plotted numbers against direct SQL -------------------------------------------------------
+    def test_p_alpha_equals_the_fraction_of_spheres_in_each_state(self):
+        for run in self.shaken:
+            s = self.series("fig03_p_alpha", run)
+            for alpha in range(4):
+                rows = self.db.execute(
+                    "SELECT AVG(s.alpha = ?) FROM spheres s JOIN configurations c ON c.config_id = s.config_id "
+                    "WHERE c.run_id = ? AND s.fixed = 0 AND s.alpha IS NOT NULL GROUP BY s.config_id", (alpha, run)).fetchall()
+                mean, std = _sql_mean_std([r[0] for r in rows])
+                self.assertClose(s["y"][alpha], mean, f"{run} p({alpha})")
+                self.assertClose(s["yerr"][alpha], std, f"{run} p({alpha}) sd")
+
+    def test_size_distribution_equals_bridge_rows_and_the_analyzers_counts(self):
+        for run in self.shaken:
+            s = self.series("fig04_size_distribution", run)
+            n_mobile = self.runs[run][2]
+            for n in (1, 2, 3):
+                rows = self.db.execute(
+                    "SELECT c.config_id, (SELECT COUNT(*) FROM bridges b WHERE b.config_id = c.config_id AND b.size = ? "
+                    "AND b.unstabilised = 0) FROM configurations c WHERE c.run_id = ? ORDER BY c.config_id", (n, run)).fetchall()
+                mean, _ = _sql_mean_std([n * k / n_mobile for _, k in rows])
+                self.assertClose(s["y"][s["x"].index(n)], mean, f"{run} p({n})")
+                # The analyzer's own N(n) array (configuration_results.size_counts) says the same.
+                counts = [json.loads(r[0]) for r in self.db.execute(
+                    "SELECT r.size_counts FROM configuration_results r JOIN configurations c ON c.config_id = r.config_id "
+                    "WHERE c.run_id = ? ORDER BY c.config_id", (run,))]
+                self.assertEqual([c[n] if n < len(c) else 0 for c in counts], [k for _, k in rows])
+
+    def test_inertia_and_sharpness_equal_per_configuration_means(self):
+        for run in self.shaken:
+            for name, column, n in (("fig05_inertia", "inertia", 3), ("fig06_sharpness", "sharpness", 2)):
+                s = self.series(name, run)
+                rows = self.db.execute(
+                    f"SELECT AVG(b.{column}) FROM bridges b JOIN configurations c ON c.config_id = b.config_id "
+                    "WHERE c.run_id = ? AND b.size = ? AND b.axis_defined = 1 GROUP BY b.config_id", (run, n)).fetchall()
+                mean, std = _sql_mean_std([r[0] for r in rows])
+                i = s["x"].index(n)
+                self.assertClose(s["y"][i], mean, f"{run} {column}({n})")
+                self.assertClose(s["yerr"][i], std, f"{run} {column}({n}) sd")
+
+    def test_theta_density_bin_equals_sql_count(self):
+        lo, hi = 15.0, 20.0
+        for run in self.shaken:
+            s = self.series("fig07_theta", run)
+            rows = self.db.execute(
+                "SELECT AVG(degrees(b.theta) >= ? AND degrees(b.theta) < ?) / ? FROM bridges b "
+                "JOIN configurations c ON c.config_id = b.config_id WHERE c.run_id = ? AND b.size >= 2 "
+                "AND b.axis_defined = 1 GROUP BY b.config_id", (lo, hi, hi - lo, run)).fetchall()
+            mean, std = _sql_mean_std([r[0] for r in rows])
+            i = s["x"].index(0.5 * (lo + hi))
+            self.assertClose(s["y"][i], mean, f"{run} θ bin")
+            self.assertClose(s["yerr"][i], std, f"{run} θ bin sd")
+
+    def test_vertical_profiles_equal_sql_counts_per_slab(self):
+        fig8, fig9 = self.fig("fig08_vertical"), self.fig("fig09_theta_vs_height")
+        z0, z1 = fig8["slab_edges"][0], fig8["slab_edges"][1]
+        for run in self.shaken:
+            _, _, _, lx, ly = self.runs[run]
+            rows = self.db.execute(
+                "SELECT c.config_id, (SELECT COUNT(*) FROM bridges b WHERE b.config_id = c.config_id AND b.size >= 2 "
+                "AND b.unstabilised = 0 AND b.com_z >= ? AND b.com_z < ?) FROM configurations c WHERE c.run_id = ?",
+                (z0, z1, run)).fetchall()
+            mean, std = _sql_mean_std([k / (lx * ly * (z1 - z0)) for _, k in rows])
+            s = self.series("fig08_vertical", run)
+            self.assertClose(s["y"][0], mean, f"{run} bridges per volume")
+            self.assertClose(s["yerr"][0], std, f"{run} bridges per volume sd")
+            rows = self.db.execute(
+                "SELECT AVG(degrees(b.theta)) FROM bridges b JOIN configurations c ON c.config_id = b.config_id "
+                "WHERE c.run_id = ? AND b.size >= 2 AND b.axis_defined = 1 AND b.com_z >= ? AND b.com_z < ? "
+                "GROUP BY b.config_id", (run, z0, z1)).fetchall()
+            mean, std = _sql_mean_std([r[0] for r in rows])
+            s = self.series("fig09_theta_vs_height", run)
+            self.assertClose(s["y"][0], mean, f"{run} mean θ in slab")
+
+    def test_tetrahedron_density_equals_sql_count(self):
+        fig = self.fig("fig10_tetrahedra")
+        for s in fig["series"]:
+            x = s["x"]
+            width = x[1] - x[0]
+            i = len(x) * 4 // 5      # near the sequential peak
+            lo, hi = x[i] - width / 2, x[i] + width / 2
+            rows = self.db.execute(
+                "SELECT AVG(s.tetra_volume >= ? AND s.tetra_volume < ?) / ? FROM spheres s JOIN configurations c "
+                "ON c.config_id = s.config_id WHERE c.run_id = ? AND s.fixed = 0 AND s.tetra_volume IS NOT NULL "
+                "GROUP BY s.config_id", (lo, hi, width, s["run_id"])).fetchall()
+            mean, _ = _sql_mean_std([r[0] for r in rows])
+            self.assertTrue(math.isclose(s["y"][i], mean, rel_tol=1e-6), f"{s['run_id']}: {s['y'][i]} vs {mean}")
+            self.assertEqual(s["above_max"], 0, "a tetrahedron above σ³/6 is impossible")
+
+    def test_theta_by_size_equals_pooled_sql_count(self):
+        for run in self.shaken:
+            s = self.series("fig11_theta_by_size", run)
+            total, inside = self.db.execute(
+                "SELECT COUNT(*), SUM(degrees(b.theta) >= 15 AND degrees(b.theta) < 20) FROM bridges b "
+                "JOIN configurations c ON c.config_id = b.config_id WHERE c.run_id = ? AND b.size = 2 "
+                "AND b.axis_defined = 1", (run,)).fetchone()
+            self.assertEqual(s["by_size"]["2"]["bridges"], total)
+            self.assertClose(s["by_size"]["2"]["y"][s["x"].index(17.5)], inside / (total * 5.0), f"{run} n=2 θ")
+
+    def test_summary_equals_sphere_level_sql(self):
+        summary = {r["run_id"]: r for r in json.loads((self.out / "summary.json").read_text())["runs"]}
+        for run in self.shaken + ["small-sequential"]:
+            s = summary[run]
+            # <Z> by Eq. 1 is 6 - <alpha> over stabilised spheres.
+            rows = self.db.execute(
+                "SELECT 6 - AVG(s.alpha) FROM spheres s JOIN configurations c ON c.config_id = s.config_id "
+                "WHERE c.run_id = ? AND s.fixed = 0 AND s.alpha IS NOT NULL GROUP BY s.config_id", (run,)).fetchall()
+            self.assertClose(s["z_eq1"]["mean"], _sql_mean_std([r[0] for r in rows])[0], f"{run} <Z>")
+            # Spheres in bridges of two or more, from each sphere's bridge label.
+            rows = self.db.execute(
+                "SELECT AVG(b.size >= 2 AND b.unstabilised = 0) FROM spheres s JOIN configurations c ON c.config_id = s.config_id "
+                "JOIN bridges b ON b.analysis_id = s.analysis_id AND b.config_id = s.config_id AND b.label = s.bridge "
+                "WHERE c.run_id = ? AND s.fixed = 0 GROUP BY s.config_id", (run,)).fetchall()
+            self.assertClose(s["fraction_in_bridges_n_ge_2"]["mean"], _sql_mean_std([r[0] for r in rows])[0], f"{run} n>=2")
+            if run != "small-sequential":
+                rows = self.db.execute(
+                    "SELECT AVG(b.string_like) FROM bridges b JOIN configurations c ON c.config_id = b.config_id "
+                    "WHERE c.run_id = ? AND b.size >= 2 AND b.unstabilised = 0 GROUP BY b.config_id", (run,)).fetchall()
+                self.assertClose(s["string_like_fraction_of_n_ge_2"]["mean"], _sql_mean_std([r[0] for r in rows])[0], run)
+        self.assertEqual(summary["small-sequential"]["p_alpha"][0]["mean"], 1.0)
+        self.assertEqual(summary["small-sequential"]["z_eq1"]["mean"], 6.0)
+
+
+@unittest.skipUnless(DB.is_file(), f"no small-preset database at '{DB}' (run through ctest)")
+class RunsScript(unittest.TestCase):
+    def test_rerun_skips_finished_work_and_leaves_the_store_unchanged(self):
+        before = self._counts()
+        env = {k: v for k, v in os.environ.items()}
+        done = subprocess.run([str(ROOT / "scripts" / "paper-runs.sh"), "--preset", "small", "--data-dir", str(DATA)],
+                              capture_output=True, text=True, timeout=60, env=env)
+        self.assertEqual(done.returncode, 0, done.stderr)
+        self.assertIn("sequential deposit: already done", done.stdout)
+        for p in ("phi0.560", "phi0.580", "phi0.595"):
+            self.assertIn(f"{p}: already done", done.stdout)
+            self.assertIn(f"{p}: already in the store", done.stdout)
+        self.assertNotIn("feeding", done.stdout)
+        self.assertEqual(self._counts(), before)
+
+    def test_other_parameters_in_the_same_data_directory_are_refused(self):
+        done = subprocess.run([str(ROOT / "scripts" / "paper-runs.sh"), "--preset", "small", "--data-dir", str(DATA),
+                               "--configs", "5"], capture_output=True, text=True, timeout=60)
+        self.assertEqual(done.returncode, 2)
+        self.assertIn("other parameters", done.stderr)
+
+    def _counts(self):
+        with sqlite3.connect(f"file:{DB}?mode=ro", uri=True) as db:
+            return [db.execute(f"SELECT COUNT(*) FROM {t}").fetchone()[0]
+                    for t in ("runs", "configurations", "analyses", "configuration_results", "bridges", "spheres")]
+
+
+class Cli(unittest.TestCase):
+    def run_tool(self, *args):
+        return subprocess.run([sys.executable, str(TOOL), *args], capture_output=True, text=True, timeout=60)
+
+    def test_missing_database_is_named(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            r = self.run_tool("--db", f"{tmp}/absent.db", "--out", tmp)
+            self.assertEqual(r.returncode, 2)
+            self.assertIn("absent.db", r.stderr)
+
+    def test_a_database_the_store_did_not_write_is_refused(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            path = Path(tmp) / "other.db"
+            with sqlite3.connect(path) as db:
+                db.execute("CREATE TABLE runs (x)")
+            r = self.run_tool("--db", str(path), "--out", tmp)
+            self.assertEqual(r.returncode, 2)
+            self.assertIn("not written by arches-store", r.stderr)
+
+    def test_bad_fit_range_is_rejected(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            r = self.run_tool("--db", f"{tmp}/x.db", "--out", tmp, "--size-fit", "20:2")
+            self.assertEqual(r.returncode, 2)
+            self.assertIn("20:2", r.stderr)
+
+
+if __name__ == "__main__":
+    unittest.main()
