@@ -1,0 +1,222 @@
+#!/usr/bin/env bash
+# paper-runs.sh: the protocol of Pugnaloni & Barker run through the pipeline — a sequential deposit and
+# the three calibrated shaking amplitudes to steady state, analysed by workers into one SQLite store.
+# Resumable: finished generator runs and runs the store reports complete are skipped; an interrupted
+# shaking run continues from its checkpoint. See docs/results.md.
+set -euo pipefail
+
+usage() {
+  cat <<'EOF'
+usage: scripts/paper-runs.sh [options]
+
+  --preset NAME        paper (default: N = 2200, 6σ × 6σ, 500 equilibration cycles, then 100
+                       configurations one every 100 cycles) or small (N = 500, a few cycles: minutes;
+                       what the tests use)
+  --data-dir DIR       generator output, checkpoints and logs (default data/<tag>)
+  --db PATH            SQLite store (default <data-dir>/arches.db)
+  --bin-dir DIR        directory holding arches-generator, arches-analyzer, arches-store
+                       (default $ARCHES_BIN_DIR, else build/{generator,analyzer,store};
+                       $ARCHES_GENERATOR, $ARCHES_ANALYZER, $ARCHES_STORE override each one)
+  --equilibrate N      cycles before sampling            (overrides the preset)
+  --configs N          configurations stored per amplitude (overrides the preset)
+  --sample-every N     cycles between stored configurations (overrides the preset)
+  --n N  --lx L  --ly L  --seed S                         (override the preset)
+  --amplitudes LIST    comma-separated generator presets (default phi0.560,phi0.580,phi0.595)
+  --tag TAG            run-id prefix (default: the preset name)
+  --parallel N         shaking runs generated at once (default 1; the machine is shared)
+  --workers N          analyzer workers (default 2)
+  --nice N             niceness of the generator runs (default 10)
+  --figures DIR        afterwards draw the figures into DIR with figures/plot_paper.py
+  -h, --help
+EOF
+}
+
+die() { echo "paper-runs: $*" >&2; exit 2; }
+
+ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+PRESET=paper
+declare -A SET=()
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    --preset|--data-dir|--db|--bin-dir|--equilibrate|--configs|--sample-every|--n|--lx|--ly|--seed|--amplitudes|--tag|--parallel|--workers|--nice|--figures)
+      [[ $# -ge 2 ]] || die "$1 needs a value"
+      if [[ "$1" == --preset ]]; then PRESET=$2; else SET[${1#--}]=$2; fi
+      shift 2 ;;
+    -h|--help) usage; exit 0 ;;
+    *) usage >&2; die "unknown option '$1'" ;;
+  esac
+done
+
+case "$PRESET" in
+  paper) N=2200 LX=6 LY=6 SEED=1 EQUILIBRATE=500 CONFIGS=100 SAMPLE_EVERY=100 ;;
+  small) N=500 LX=6 LY=6 SEED=1 EQUILIBRATE=4 CONFIGS=3 SAMPLE_EVERY=3 ;;
+  *) die "unknown preset '$PRESET' (paper or small)" ;;
+esac
+N=${SET[n]:-$N}; LX=${SET[lx]:-$LX}; LY=${SET[ly]:-$LY}; SEED=${SET[seed]:-$SEED}
+EQUILIBRATE=${SET[equilibrate]:-$EQUILIBRATE}; CONFIGS=${SET[configs]:-$CONFIGS}
+SAMPLE_EVERY=${SET[sample-every]:-$SAMPLE_EVERY}
+AMPLITUDES=${SET[amplitudes]:-phi0.560,phi0.580,phi0.595}
+TAG=${SET[tag]:-$PRESET}
+PARALLEL=${SET[parallel]:-1}; WORKERS=${SET[workers]:-2}; NICE=${SET[nice]:-10}
+DATA=${SET[data-dir]:-$ROOT/data/$TAG}
+mkdir -p "$DATA"
+DATA=$(cd "$DATA" && pwd)
+DB=${SET[db]:-$DATA/arches.db}
+FIGURES=${SET[figures]:-}
+for v in N EQUILIBRATE CONFIGS SAMPLE_EVERY SEED PARALLEL WORKERS; do
+  [[ "${!v}" =~ ^[0-9]+$ ]] || die "--${v,,} '${!v}' is not a non-negative integer"
+done
+(( N > 0 && CONFIGS > 0 && SAMPLE_EVERY > 0 && PARALLEL > 0 && WORKERS > 0 )) || die "n, configs, sample-every, parallel and workers must be positive"
+
+BIN=${SET[bin-dir]:-${ARCHES_BIN_DIR:-}}
+find_bin() {  # $1 = executable, $2 = its build subdirectory
+  if [[ -n "$BIN" ]]; then echo "$BIN/$1"; else echo "$ROOT/build/$2/$1"; fi
+}
+# ARCHES_GENERATOR / ARCHES_ANALYZER / ARCHES_STORE name one executable each (ctest passes its targets).
+GEN=${ARCHES_GENERATOR:-$(find_bin arches-generator generator)}
+ANA=${ARCHES_ANALYZER:-$(find_bin arches-analyzer analyzer)}
+STORE=${ARCHES_STORE:-$(find_bin arches-store store)}
+for exe in "$GEN" "$ANA" "$STORE"; do
+  [[ -x "$exe" ]] || die "no executable $exe (build with scripts/build.sh or give --bin-dir)"
+done
+
+log() { echo "[paper-runs $(date +%H:%M:%S)] $*"; }
+log "preset $PRESET: N=$N box=${LX}x${LY} seed=$SEED; shaken: $AMPLITUDES, $EQUILIBRATE equilibration cycles, $CONFIGS configurations every $SAMPLE_EVERY cycles"
+log "data in $DATA, store $DB"
+
+# --- generation ------------------------------------------------------------------------------------
+# Each run records its parameters in <name>.params when it starts and writes <name>.done when it
+# finishes. A finished run with the same parameters is skipped; different parameters in the same
+# data directory are refused rather than mixed.
+claim() {  # $1 = name, $2 = parameter string; returns 0 if the run still has to be made
+  local name=$1 params=$2
+  if [[ -f "$DATA/$name.params" && "$(cat "$DATA/$name.params")" != "$params" ]]; then
+    die "$DATA/$name was made with other parameters ($(cat "$DATA/$name.params")); use another --data-dir"
+  fi
+  echo "$params" > "$DATA/$name.params"
+  [[ ! -f "$DATA/$name.done" ]]
+}
+
+declare -A JOBS=()
+CHILDREN=()
+LAST_PROGRESS=$SECONDS
+cleanup() {
+  local pid
+  for pid in "${CHILDREN[@]}"; do kill -TERM "$pid" 2>/dev/null || true; done
+  for pid in "${CHILDREN[@]}"; do wait "$pid" 2>/dev/null || true; done
+  if [[ -n "${RUNTIME:-}" ]]; then rm -rf "$RUNTIME"; fi
+}
+trap cleanup EXIT
+trap 'echo; log "interrupted: rerun the same command to resume"; exit 130' INT TERM
+
+progress() {  # one line per running shaking job: its latest progress line
+  local name
+  for name in "${!JOBS[@]}"; do
+    local line
+    line=$(grep -E '\] cycle [0-9]+/' "$DATA/$name.log" 2>/dev/null | tail -n 1 | sed -E 's/^\[[^]]*\] \[[^]]*\] //') || true
+    log "  $name: ${line:-starting}"
+  done
+}
+
+wait_for_slot() {  # $1 = how many jobs may stay running
+  while (( ${#JOBS[@]} > $1 )); do
+    local name
+    for name in "${!JOBS[@]}"; do
+      local pid=${JOBS[$name]}
+      if ! kill -0 "$pid" 2>/dev/null; then
+        if wait "$pid"; then
+          touch "$DATA/$name.done"
+          log "$name generated: $(tail -n 1 "$DATA/$name.log" | sed -E 's/^\[[^]]*\] \[[^]]*\] //')"
+        else
+          die "$name failed (exit $?); see $DATA/$name.log"
+        fi
+        unset "JOBS[$name]"
+      fi
+    done
+    (( ${#JOBS[@]} > $1 )) || break
+    sleep 1
+    if (( SECONDS - LAST_PROGRESS >= 30 )); then progress; LAST_PROGRESS=$SECONDS; fi
+  done
+}
+
+SEQ_ARGS=(--n "$N" --lx "$LX" --ly "$LY" --seed "$SEED" --run-id "$TAG-sequential" -o "$DATA/sequential.pb")
+if claim sequential "${SEQ_ARGS[*]}"; then
+  log "sequential deposit ..."
+  rm -f "$DATA/sequential.pb"
+  nice -n "$NICE" "$GEN" sequential "${SEQ_ARGS[@]}" > "$DATA/sequential.log" 2>&1 || die "sequential deposit failed; see $DATA/sequential.log"
+  touch "$DATA/sequential.done"
+  log "sequential deposit done: $(tail -n 1 "$DATA/sequential.log" | sed -E 's/^\[[^]]*\] \[[^]]*\] //')"
+else
+  log "sequential deposit: already done"
+fi
+
+IFS=, read -r -a SHAKEN <<< "$AMPLITUDES"
+for preset in "${SHAKEN[@]}"; do
+  args=(--preset "$preset" --n "$N" --lx "$LX" --ly "$LY" --seed "$SEED" --equilibrate "$EQUILIBRATE"
+        --cycles $((CONFIGS * SAMPLE_EVERY)) --sample-every "$SAMPLE_EVERY" --run-id "$TAG-$preset" -o "$DATA/$preset.pb")
+  if ! claim "$preset" "${args[*]}"; then
+    log "$preset: already done"
+    continue
+  fi
+  wait_for_slot $((PARALLEL - 1))
+  log "$preset: shaking$( [[ -f "$DATA/$preset.ckpt" ]] && echo ', resuming from its checkpoint') ($DATA/$preset.log)"
+  nice -n "$NICE" "$GEN" shake "${args[@]}" --checkpoint "$DATA/$preset.ckpt" --checkpoint-every 50 --resume \
+    --progress 30 >> "$DATA/$preset.log" 2>&1 &
+  JOBS[$preset]=$!
+  CHILDREN+=("$!")
+done
+wait_for_slot 0
+
+# --- pipeline: store, workers, one feed per run ---------------------------------------------------
+complete() {  # $1 = stream id: is it stored completely?
+  [[ -f "$DB" ]] || return 1
+  local done
+  done=$(/usr/bin/python3 - "$DB" "$1" <<'PY'
+import sqlite3, sys
+db = sqlite3.connect(f"file:{sys.argv[1]}?mode=ro", uri=True)
+try:
+    row = db.execute("SELECT completed_at IS NOT NULL FROM analyses WHERE stream_id = ?", (sys.argv[2],)).fetchone()
+except sqlite3.OperationalError:
+    row = None
+print(1 if row and row[0] else 0)
+PY
+)
+  [[ "$done" == 1 ]]
+}
+
+TODO=()
+for name in sequential "${SHAKEN[@]}"; do
+  if complete "$TAG-$name"; then log "$name: already in the store"; else TODO+=("$name"); fi
+done
+
+if (( ${#TODO[@]} > 0 )); then
+  RUNTIME=$(mktemp -d /tmp/arches-paper-runs.XXXXXX)
+  ENDPOINT=ipc://$RUNTIME
+  mkdir -p "$(dirname "$DB")"
+  "$STORE" serve --db "$DB" --results "$ENDPOINT/results" --control "$ENDPOINT/control" > "$DATA/store.log" 2>&1 &
+  STORE_PID=$!
+  CHILDREN+=("$STORE_PID")
+  for w in $(seq 1 "$WORKERS"); do
+    "$ANA" worker --input "$ENDPOINT/work" --results "$ENDPOINT/results" --name "paper-runs-$w" > "$DATA/worker-$w.log" 2>&1 &
+    CHILDREN+=("$!")
+  done
+  for name in "${TODO[@]}"; do
+    log "$name: feeding $(basename "$DATA/$name.pb") to $WORKERS workers and the store"
+    if ! "$STORE" feed -i "$DATA/$name.pb" --bind "$ENDPOINT/work" --control "$ENDPOINT/control" \
+        --stream-id "$TAG-$name" 2>> "$DATA/feed.log" | sed "s/^/[paper-runs]   /"; then
+      die "feeding $name failed; see $DATA/feed.log and $DATA/store.log"
+    fi
+    complete "$TAG-$name" || die "the store does not report $name complete; see $DATA/store.log"
+  done
+  kill -TERM "$STORE_PID"
+  wait "$STORE_PID" || die "the store did not shut down cleanly; see $DATA/store.log"
+fi
+
+"$STORE" summary --db "$DB"
+
+if [[ -n "$FIGURES" ]]; then
+  series=()
+  for name in "${SHAKEN[@]}"; do series+=(--cycle-series "$TAG-$name=$DATA/$name.pb.cycles.csv"); done
+  /usr/bin/python3 "$ROOT/figures/plot_paper.py" --db "$DB" --out "$FIGURES" "${series[@]}"
+fi
+log "done: $DB"
