@@ -89,6 +89,17 @@ void run(benchmark::State& state, const v1::AnalysisRequest& request) {
 
 void BM_FullExact(benchmark::State& state) { run(state, defaultRequest()); }
 
+// A fresh Analyzer and a fresh Analysis every time: what a caller pays that keeps neither.
+void BM_FullExactCold(benchmark::State& state) {
+  const v1::Configuration config = packingOf(state.range(0));
+  for (auto _ : state) {
+    Analyzer analyzer;
+    v1::Analysis out = analyzer.analyze(config, defaultRequest());
+    benchmark::DoNotOptimize(out.n_bridges());
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+
 void BM_WithoutGeometry(benchmark::State& state) {
   v1::AnalysisRequest r = defaultRequest();
   r.set_bridge_geometry(false);
@@ -158,6 +169,7 @@ void BM_AxisSampled(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_FullExact)->Arg(2200)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_FullExactCold)->Arg(2200)->Arg(100000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_WithoutGeometry)->Arg(2200)->Arg(100000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_BridgesOnly)->Arg(2200)->Arg(100000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SphereStatesOnly)->Arg(2200)->Arg(100000)->Unit(benchmark::kMicrosecond);
