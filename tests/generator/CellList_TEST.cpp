@@ -37,12 +37,16 @@ TEST(CellList, SupersetOfBruteForceUnderRandomEdits) {
     where[static_cast<std::size_t>(id)] = p;
     if (step % 100 != 0) continue;
     const Vec3 q(ux(rng), uy(rng), uz(rng));
-    const double r = 1 + (rng() % 3) * 0.5;
+    const double r = 1 + static_cast<double>(rng() % 3) * 0.5;
     const auto found = near(cells, q, r);
     for (int i = 0; i < 300; ++i) {
       const bool inside = present[static_cast<std::size_t>(i)] && geometry.minimumImage(where[static_cast<std::size_t>(i)] - q).norm() <= r;
-      if (inside) ASSERT_TRUE(found.count(i)) << "missed " << i;
-      if (!present[static_cast<std::size_t>(i)]) ASSERT_FALSE(found.count(i));
+      if (inside) {
+        ASSERT_TRUE(found.count(i)) << "missed " << i;
+      }
+      if (!present[static_cast<std::size_t>(i)]) {
+        ASSERT_FALSE(found.count(i));
+      }
     }
   }
   EXPECT_EQ(cells.size(), static_cast<std::size_t>(std::count(present.begin(), present.end(), true)));

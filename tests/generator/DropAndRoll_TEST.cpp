@@ -160,7 +160,7 @@ TEST(DropAndRoll, VerticalRollAxisFromAStack) {
 }
 
 TEST(DropAndRoll, PocketAcrossThePeriodicSeam) {
-  for (const Vec3 centre : {Vec3(0, 3, 0), Vec3(3, 0, 0), Vec3(0, 0, 0), Vec3(5.999999, 5.9999999, 0)}) {
+  for (const Vec3& centre : {Vec3(0, 3, 0), Vec3(3, 0, 0), Vec3(0, 0, 0), Vec3(5.999999, 5.9999999, 0)}) {
     auto q = pocket(centre.x(), centre.y());
     Scene s(q);
     const int id = s.drop(Vec3(centre.x() + 0.02, centre.y() - 0.01, 9));

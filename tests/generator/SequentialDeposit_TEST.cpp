@@ -64,7 +64,9 @@ TEST(SequentialStress, InvariantsAfterEveryDrop) {
         }
         ASSERT_TRUE(carriesWeight(solveSupportForces(normals))) << "drop " << k;
       }
-      if (c.base == BaseKind::Rsa) ASSERT_NE(r.supports[0], kFloor) << "RSA base let a sphere reach the floor";
+      if (c.base == BaseKind::Rsa) {
+        ASSERT_NE(r.supports[0], kFloor) << "RSA base let a sphere reach the floor";
+      }
       top = std::max(top, p.z());
     }
   }

@@ -85,7 +85,9 @@ TEST(SupportForces, MatchesBruteForceOnRandomContactSets) {
     for (std::size_t i = 0; i < n.size(); ++i) {
       ASSERT_GE(f.force[i], 0);
       ASSERT_LE(n[i].dot(residual), 1e-10);
-      if (f.force[i] > 0) ASSERT_NEAR(n[i].dot(residual), 0, 1e-10);
+      if (f.force[i] > 0) {
+        ASSERT_NEAR(n[i].dot(residual), 0, 1e-10);
+      }
     }
     ASSERT_NEAR(residual.norm(), bruteForceResidual(n), 1e-10) << "trial " << trial;
   }
@@ -126,6 +128,8 @@ TEST(SupportForces, FuzzNearDegenerateTriples) {
     double total = 0;
     for (double x : f.force) total += x;
     for (const auto& v : n) ASSERT_GE(v.dot(f.descent), -1e-10 * (1 + total)) << "trial " << trial << " eps " << eps;
-    if (carriesWeight(f)) ASSERT_LT(f.descent.norm(), 1e-10 * (1 + total));
+    if (carriesWeight(f)) {
+      ASSERT_LT(f.descent.norm(), 1e-10 * (1 + total));
+    }
   }
 }
