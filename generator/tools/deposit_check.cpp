@@ -88,6 +88,10 @@ int main(int argc, char** argv) {
     spdlog::error("arches-deposit-check: {}", e.what());
     return 2;
   }
+  if (all.phi.empty()) {
+    spdlog::error("arches-deposit-check: no configuration in {} file(s)", files.size());
+    return 2;
+  }
   double mean = 0, var = 0;
   for (double p : all.phi) mean += p / static_cast<double>(all.phi.size());
   for (double p : all.phi) var += (p - mean) * (p - mean);

@@ -5,3 +5,10 @@ arches_add_test(generator_tests
 
 # Shaking cycles (issue 6): kept in its own executable so its suite runs and times separately.
 arches_add_test(shaking_tests SOURCES Shaking_TEST.cpp LIBS arches_generator)
+
+# The executable itself (exit codes, files, determinism across processes).
+if(TARGET arches-generator)
+  arches_add_test(generator_cli_tests SOURCES GeneratorCli_TEST.cpp LIBS arches_schema)
+  add_dependencies(generator_cli_tests arches-generator)
+  target_compile_definitions(generator_cli_tests PRIVATE ARCHES_GENERATOR_EXE="$<TARGET_FILE:arches-generator>")
+endif()
