@@ -15,6 +15,7 @@
 #include "arches/generator/ConfigurationFile.h"
 #include "arches/generator/Shaking.h"
 #include "arches/generator/ShakingOutput.h"
+#include "StreamSink.h"
 
 namespace arches::generator::cli {
 
@@ -31,6 +32,7 @@ struct ShakingCommand {
   bool resume = false, fixed_step = false;
   std::uint64_t checkpoint_every = 100;
   double progress_seconds = 10;
+  stream::StreamOptions stream;
 };
 
 ShakingCommand* addShakingCommand(CLI::App& app) {
@@ -72,6 +74,7 @@ ShakingCommand* addShakingCommand(CLI::App& app) {
   s->add_option("--bulk-bottom", p.bulk_bottom, "bulk φ slab starts this far above the floor (σ)")->capture_default_str();
   s->add_option("--bulk-top", p.bulk_top, "bulk φ slab ends this far below the top centre (σ)")->capture_default_str();
   s->add_option("--run-id", p.run_id, "run id (default: derived from seed and parameters)");
+  stream::addStreamOptions(*s, c.stream);
   s->add_option("--progress", c.progress_seconds, "seconds between progress lines")->capture_default_str();
   return holder.get();
 }
@@ -127,7 +130,14 @@ int runShakingCommand(ShakingCommand* command) {
     const std::uint64_t total = run->totalCycles();
     std::size_t worst_unstable = 0;
     ShakingCallbacks callbacks;
-    callbacks.sink = [&](const v1::Configuration& config) { files->write(config); };
+    // Sampled configurations go to the file and, with --stream, to the pipeline (same sink as the
+    // sequential deposit's).
+    std::unique_ptr<stream::StreamSink> streamer;
+    if (c.stream.enabled()) streamer = std::make_unique<stream::StreamSink>(c.stream, p.run_id.empty() ? defaultRunId(p) : p.run_id);
+    callbacks.sink = [&](const v1::Configuration& config) {
+      files->write(config);
+      if (streamer) (*streamer)(config);
+    };
     callbacks.on_cycle = [&](const CycleRecord& r, const CycleTiming& t) {
       files->write(r);
       worst_unstable = std::max(worst_unstable, r.unstable);
@@ -148,6 +158,10 @@ int runShakingCommand(ShakingCommand* command) {
     };
     runShaking(*run, callbacks, c.checkpoint_every);
     files->flush();
+    if (streamer && !streamer->finish().complete) {
+      spdlog::error("arches-generator shake: the stream did not complete");
+      return kExitFailure;
+    }
     spdlog::info("done: {} cycles, {} configurations in {}, per-cycle series in {}; most unstabilised spheres in a cycle: {}", run->cycle(),
                  run->samplesEmitted(), c.output, c.csv, worst_unstable);
     return 0;

@@ -23,10 +23,22 @@ MonteCarlo::MonteCarlo(Packing& packing, CellList& cells)
     : packing_(packing), cells_(cells), sigma_(packing.sigma()), sigma2_(packing.sigma() * packing.sigma()) {}
 
 bool MonteCarlo::overlaps(int self, const Vec3& p) const {
+  // Stored positions are wrapped into the box and p is within a step of one, so every
+  // separation lies within (−1.5 L, 1.5 L): one conditional shift gives the minimum image, which
+  // is the hot path of the whole cycle (a division and nearbyint per neighbour otherwise).
+  const double lx = packing_.box().lx, ly = packing_.box().ly;
+  const double hx = lx / 2, hy = ly / 2;
   bool hit = false;
   cells_.forEachNear(p, sigma_, [&](int id) {
     if (hit || id == self) return;
-    hit = packing_.minimumImage(packing_.position(id) - p).squaredNorm() < sigma2_;
+    const Vec3& q = packing_.position(id);
+    double dx = q.x() - p.x(), dy = q.y() - p.y();
+    const double dz = q.z() - p.z();
+    if (dx > hx) dx -= lx;
+    else if (dx < -hx) dx += lx;
+    if (dy > hy) dy -= ly;
+    else if (dy < -hy) dy += ly;
+    hit = dx * dx + dy * dy + dz * dz < sigma2_;
   });
   return hit;
 }

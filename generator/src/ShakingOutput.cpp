@@ -52,7 +52,8 @@ void ShakingOutput::write(const v1::Configuration& config) { writeDeterministic(
 
 void ShakingOutput::write(const CycleRecord& record) {
   if (csv_path_.empty()) return;
-  csv_ << csvRow(record);
+  // Flushed every cycle so the series can be watched (and plotted) while the run goes on.
+  csv_ << csvRow(record) << std::flush;
   if (!csv_) throw OutputError("cannot write to " + csv_path_);
 }
 

@@ -1,0 +1,45 @@
+#!/usr/bin/env python3
+"""Steady-state summary of shaking runs: mean ± standard deviation over the cycles after
+--skip of the per-cycle CSV that `arches-generator shake` writes (one markdown row per file).
+Usage: scripts/shaking-summary.py [--skip 30] [--n 2200] run1.pb.cycles.csv [run2 ...]"""
+import argparse
+import csv
+import math
+import re
+import sys
+
+
+def stats(values):
+    m = sum(values) / len(values)
+    s = math.sqrt(sum((v - m) ** 2 for v in values) / max(1, len(values) - 1))
+    return m, s
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--skip", type=int, default=30, help="cycles discarded as the approach to steady state")
+    ap.add_argument("--n", type=int, default=2200, help="number of mobile spheres (for the unstabilised fraction)")
+    ap.add_argument("--label", default=r"(.*?)\.pb\.cycles\.csv$", help="regex whose group 1 names the row")
+    ap.add_argument("files", nargs="+")
+    args = ap.parse_args()
+    print("| run | cycles used | φ | ⟨Z⟩ | p(0) | p(1) | p(2) | p(3) | in bridges n≥2 | unstabilised/N (mean, max) | MC step |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    for path in args.files:
+        with open(path, newline="") as f:
+            rows = [r for r in csv.DictReader(f) if int(r["cycle"]) > args.skip]
+        if not rows:
+            print(f"| {path} | 0 | – |", file=sys.stdout)
+            continue
+        col = lambda k: [float(r[k]) for r in rows]
+        m = re.search(args.label, path.split("/")[-1])
+        name = m.group(1) if m else path
+        phi, z = stats(col("phi")), stats(col("z_mean"))
+        p = [stats(col(f"p_alpha{a}"))[0] for a in range(4)]
+        unstable = col("unstable")
+        step = stats(col("mc_step"))[0]
+        print(f"| {name} | {len(rows)} | {phi[0]:.4f} ± {phi[1]:.4f} | {z[0]:.3f} ± {z[1]:.3f} | {p[0]:.3f} | {p[1]:.3f} | {p[2]:.3f} | "
+              f"{p[3]:.3f} | {1 - p[0]:.3f} | {sum(unstable) / len(unstable) / args.n:.5f}, {max(unstable) / args.n:.5f} | {step:.4f} |")
+
+
+if __name__ == "__main__":
+    main()
