@@ -15,6 +15,26 @@ def stats(values):
     return m, s
 
 
+def wallPerCycle(csv_path):
+    """Wall-clock seconds per cycle from the run's log (<name>.log beside <name>.pb.cycles.csv):
+    from the 'shaking:' line to the 'done:' line. Depends on the machine's load."""
+    log = re.sub(r"\.pb\.cycles\.csv$", ".log", csv_path)
+    stamp = lambda line: sum(float(x) * k for x, k in zip(line[1:13].split(":"), (3600, 60, 1)))
+    try:
+        lines = open(log).read().splitlines()
+    except OSError:
+        return "–"
+    start = [stamp(l) for l in lines if "] shaking:" in l]
+    done = [l for l in lines if "] done:" in l]
+    if not start or not done:
+        return "–"
+    cycles = int(re.search(r"done: (\d+) cycles", done[-1]).group(1))
+    elapsed = stamp(done[-1]) - start[0]
+    if elapsed < 0:
+        elapsed += 86400
+    return f"{elapsed / max(1, cycles):.2f}"
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--skip", type=int, default=30, help="cycles discarded as the approach to steady state")
@@ -22,8 +42,8 @@ def main():
     ap.add_argument("--label", default=r"(.*?)\.pb\.cycles\.csv$", help="regex whose group 1 names the row")
     ap.add_argument("files", nargs="+")
     args = ap.parse_args()
-    print("| run | cycles used | φ | ⟨Z⟩ | p(0) | p(1) | p(2) | p(3) | in bridges n≥2 | unstabilised/N (mean, max) | MC step |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    print("| run | cycles used | φ | ⟨Z⟩ | p(0) | p(1) | p(2) | p(3) | in bridges n≥2 | unstabilised/N (mean, max) | MC step | drop sweeps | turns/cycle | s/cycle |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for path in args.files:
         with open(path, newline="") as f:
             rows = [r for r in csv.DictReader(f) if int(r["cycle"]) > args.skip]
@@ -37,8 +57,10 @@ def main():
         p = [stats(col(f"p_alpha{a}"))[0] for a in range(4)]
         unstable = col("unstable")
         step = stats(col("mc_step"))[0]
+        sweeps, turns = stats(col("drop_sweeps"))[0], stats(col("turns"))[0]
+        wall = wallPerCycle(path)
         print(f"| {name} | {len(rows)} | {phi[0]:.4f} ± {phi[1]:.4f} | {z[0]:.3f} ± {z[1]:.3f} | {p[0]:.3f} | {p[1]:.3f} | {p[2]:.3f} | "
-              f"{p[3]:.3f} | {1 - p[0]:.3f} | {sum(unstable) / len(unstable) / args.n:.5f}, {max(unstable) / args.n:.5f} | {step:.4f} |")
+              f"{p[3]:.3f} | {1 - p[0]:.3f} | {sum(unstable) / len(unstable) / args.n:.5f}, {max(unstable) / args.n:.5f} | {step:.4f} | {sweeps:.0f} | {turns:.0f} | {wall} |")
 
 
 if __name__ == "__main__":
