@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # paper-runs.sh: the protocol of Pugnaloni & Barker run through the pipeline — a sequential deposit and
 # the three calibrated shaking amplitudes to steady state, analysed by workers into one SQLite store.
-# Resumable: finished generator runs and runs the store reports complete are skipped; an interrupted
-# shaking run continues from its checkpoint. See docs/results.md.
+# Resumable: finished runs are skipped, an interrupted shaking run continues from its checkpoint, and
+# only configurations the store does not hold yet are fed. See docs/results.md.
 set -euo pipefail
 
 usage() {
@@ -27,6 +27,9 @@ usage: scripts/paper-runs.sh [options]
   --workers N          analyzer workers (default 2)
   --nice N             niceness of the generator runs (default 10)
   --figures DIR        afterwards draw the figures into DIR with figures/plot_paper.py
+  --partial            generate nothing: store what every run has written so far, finished or not,
+                       to look at runs still going or interrupted; the same command without it
+                       resumes them, and only configurations not yet stored are ever fed
   -h, --help
 EOF
 }
@@ -35,6 +38,7 @@ die() { echo "paper-runs: $*" >&2; exit 2; }
 
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 PRESET=paper
+PARTIAL=0
 declare -A SET=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -42,6 +46,7 @@ while [[ $# -gt 0 ]]; do
       [[ $# -ge 2 ]] || die "$1 needs a value"
       if [[ "$1" == --preset ]]; then PRESET=$2; else SET[${1#--}]=$2; fi
       shift 2 ;;
+    --partial) PARTIAL=1; shift ;;
     -h|--help) usage; exit 0 ;;
     *) usage >&2; die "unknown option '$1'" ;;
   esac
@@ -139,54 +144,94 @@ wait_for_slot() {  # $1 = how many jobs may stay running
   done
 }
 
-SEQ_ARGS=(--n "$N" --lx "$LX" --ly "$LY" --seed "$SEED" --run-id "$TAG-sequential" -o "$DATA/sequential.pb")
-if claim sequential "${SEQ_ARGS[*]}"; then
-  log "sequential deposit ..."
-  rm -f "$DATA/sequential.pb"
-  nice -n "$NICE" "$GEN" sequential "${SEQ_ARGS[@]}" > "$DATA/sequential.log" 2>&1 || die "sequential deposit failed; see $DATA/sequential.log"
-  touch "$DATA/sequential.done"
-  log "sequential deposit done: $(tail -n 1 "$DATA/sequential.log" | sed -E 's/^\[[^]]*\] \[[^]]*\] //')"
-else
-  log "sequential deposit: already done"
-fi
-
 IFS=, read -r -a SHAKEN <<< "$AMPLITUDES"
-for preset in "${SHAKEN[@]}"; do
-  args=(--preset "$preset" --n "$N" --lx "$LX" --ly "$LY" --seed "$SEED" --equilibrate "$EQUILIBRATE"
-        --cycles $((CONFIGS * SAMPLE_EVERY)) --sample-every "$SAMPLE_EVERY" --run-id "$TAG-$preset" -o "$DATA/$preset.pb")
-  if ! claim "$preset" "${args[*]}"; then
-    log "$preset: already done"
-    continue
+generate() {
+  local preset args
+  SEQ_ARGS=(--n "$N" --lx "$LX" --ly "$LY" --seed "$SEED" --run-id "$TAG-sequential")
+  if claim sequential "${SEQ_ARGS[*]}"; then
+    log "sequential deposit ..."
+    rm -f "$DATA/sequential.pb"
+    nice -n "$NICE" "$GEN" sequential "${SEQ_ARGS[@]}" -o "$DATA/sequential.pb" > "$DATA/sequential.log" 2>&1 ||
+      die "sequential deposit failed; see $DATA/sequential.log"
+    touch "$DATA/sequential.done"
+    log "sequential deposit done: $(tail -n 1 "$DATA/sequential.log" | sed -E 's/^\[[^]]*\] \[[^]]*\] //')"
+  else
+    log "sequential deposit: already done"
   fi
-  wait_for_slot $((PARALLEL - 1))
-  log "$preset: shaking$( [[ -f "$DATA/$preset.ckpt" ]] && echo ', resuming from its checkpoint') ($DATA/$preset.log)"
-  nice -n "$NICE" "$GEN" shake "${args[@]}" --checkpoint "$DATA/$preset.ckpt" --checkpoint-every 50 --resume \
-    --progress 30 >> "$DATA/$preset.log" 2>&1 &
-  JOBS[$preset]=$!
-  CHILDREN+=("$!")
-done
-wait_for_slot 0
+
+  for preset in "${SHAKEN[@]}"; do
+    args=(--preset "$preset" --n "$N" --lx "$LX" --ly "$LY" --seed "$SEED" --equilibrate "$EQUILIBRATE"
+          --cycles $((CONFIGS * SAMPLE_EVERY)) --sample-every "$SAMPLE_EVERY" --run-id "$TAG-$preset")
+    if ! claim "$preset" "${args[*]}"; then
+      log "$preset: already done"
+      continue
+    fi
+    wait_for_slot $((PARALLEL - 1))
+    log "$preset: shaking$( [[ -f "$DATA/$preset.ckpt" ]] && echo ', resuming from its checkpoint') ($DATA/$preset.log)"
+    nice -n "$NICE" "$GEN" shake "${args[@]}" -o "$DATA/$preset.pb" --checkpoint "$DATA/$preset.ckpt" --checkpoint-every 50 --resume \
+      --progress 30 >> "$DATA/$preset.log" 2>&1 &
+    JOBS[$preset]=$!
+    CHILDREN+=("$!")
+  done
+  wait_for_slot 0
+}
+(( PARTIAL )) || generate
 
 # --- pipeline: store, workers, one feed per run ---------------------------------------------------
-complete() {  # $1 = stream id: is it stored completely?
-  [[ -f "$DB" ]] || return 1
-  local done
-  done=$(/usr/bin/python3 - "$DB" "$1" <<'PY'
+# What is fed is decided by what the store holds: a run's configurations are stored in sequence
+# order, so the store holding S of them means frames 0..S-1 are in and frames S.. are fed, as the
+# stream <tag>-<name>-<S>-<K>. Nothing is stored twice, and an interrupted feed resumes where the
+# store stopped.
+stored() {  # $1 = run id: how many of its configurations the store holds, with their results
+  [[ -f "$DB" ]] || { echo 0; return; }
+  /usr/bin/python3 - "$DB" "$1" <<'PY'
 import sqlite3, sys
 db = sqlite3.connect(f"file:{sys.argv[1]}?mode=ro", uri=True)
 try:
-    row = db.execute("SELECT completed_at IS NOT NULL FROM analyses WHERE stream_id = ?", (sys.argv[2],)).fetchone()
-except sqlite3.OperationalError:
-    row = None
-print(1 if row and row[0] else 0)
+    count, top = db.execute(
+        "SELECT COUNT(DISTINCT c.sequence), MAX(c.sequence) FROM configurations c "
+        "JOIN configuration_results r ON r.config_id = c.config_id WHERE c.run_id = ?", (sys.argv[2],)).fetchone()
+except sqlite3.OperationalError:   # no schema yet
+    count, top = 0, None
+if count and top + 1 != count:
+    sys.exit(f"paper-runs: run {sys.argv[2]} has {count} stored configurations but sequence numbers up to {top}")
+print(count)
 PY
-)
-  [[ "$done" == 1 ]]
 }
 
-TODO=()
+# Copies the complete length-delimited frames of $1 from frame $3 on into $2 and prints how many
+# complete frames $1 holds. A file still being written may end in a partial frame, which is left
+# out; generation is deterministic per cycle, so the frames there are those the finished run holds.
+frames() {
+  /usr/bin/python3 - "$1" "$2" "$3" <<'PY'
+import os, sys
+data = open(sys.argv[1], "rb").read() if os.path.exists(sys.argv[1]) else b""
+first, pos, count, start = int(sys.argv[3]), 0, 0, None
+while True:
+    length, shift, i = 0, 0, pos
+    while i < len(data) and data[i] & 0x80:
+        length |= (data[i] & 0x7F) << shift
+        shift, i = shift + 7, i + 1
+    if i >= len(data) or i + 1 + (length | data[i] << shift) > len(data):
+        break
+    length |= data[i] << shift
+    if count == first:
+        start = pos
+    pos, count = i + 1 + length, count + 1
+open(sys.argv[2], "wb").write(data[start:pos] if start is not None else b"")
+print(count)
+PY
+}
+
+TODO=() STREAM=() INPUT=()
 for name in sequential "${SHAKEN[@]}"; do
-  if complete "$TAG-$name"; then log "$name: already in the store"; else TODO+=("$name"); fi
+  if (( PARTIAL == 0 )) && [[ ! -f "$DATA/$name.done" ]]; then die "$name is not generated"; fi
+  have=$(stored "$TAG-$name") || die "cannot read $DB"
+  total=$(frames "$DATA/$name.pb" "$DATA/$name.feed.pb" "$have")
+  if (( total == 0 )); then log "$name: no configuration written yet"; continue; fi
+  if (( have > total )); then die "the store holds $have configurations of $TAG-$name but $DATA/$name.pb only $total"; fi
+  if (( have == total )); then log "$name: already in the store ($have configurations)"; continue; fi
+  TODO+=("$name") STREAM+=("$TAG-$name-$have-$total") INPUT+=("$DATA/$name.feed.pb")
 done
 
 if (( ${#TODO[@]} > 0 )); then
@@ -200,13 +245,14 @@ if (( ${#TODO[@]} > 0 )); then
     "$ANA" worker --input "$ENDPOINT/work" --results "$ENDPOINT/results" --name "paper-runs-$w" > "$DATA/worker-$w.log" 2>&1 &
     CHILDREN+=("$!")
   done
-  for name in "${TODO[@]}"; do
-    log "$name: feeding $(basename "$DATA/$name.pb") to $WORKERS workers and the store"
-    if ! "$STORE" feed -i "$DATA/$name.pb" --bind "$ENDPOINT/work" --control "$ENDPOINT/control" \
-        --stream-id "$TAG-$name" 2>> "$DATA/feed.log" | sed "s/^/[paper-runs]   /"; then
+  for i in "${!TODO[@]}"; do
+    name=${TODO[$i]}
+    log "$name: feeding $(basename "${INPUT[$i]}") to $WORKERS workers and the store as ${STREAM[$i]}"
+    if ! "$STORE" feed -i "${INPUT[$i]}" --bind "$ENDPOINT/work" --control "$ENDPOINT/control" \
+        --stream-id "${STREAM[$i]}" --timeout 300 2>> "$DATA/feed.log" | sed "s/^/[paper-runs]   /"; then
       die "feeding $name failed; see $DATA/feed.log and $DATA/store.log"
     fi
-    complete "$TAG-$name" || die "the store does not report $name complete; see $DATA/store.log"
+    [[ "$(stored "$TAG-$name")" == "${STREAM[$i]##*-}" ]] || die "the store does not hold all of ${STREAM[$i]}; see $DATA/store.log"
   done
   kill -TERM "$STORE_PID"
   wait "$STORE_PID" || die "the store did not shut down cleanly; see $DATA/store.log"

@@ -6,6 +6,7 @@ rather than the per-configuration columns the tool reads."""
 import json
 import math
 import os
+import shutil
 import sqlite3
 import subprocess
 import sys
@@ -262,6 +263,37 @@ class RunsScript(unittest.TestCase):
                                "--configs", "5"], capture_output=True, text=True, timeout=60)
         self.assertEqual(done.returncode, 2)
         self.assertIn("other parameters", done.stderr)
+
+    def test_partial_then_finished_run_feeds_each_configuration_once(self):
+        with tempfile.TemporaryDirectory(prefix="paper-runs-") as tmp:
+            tmp = Path(tmp)
+            for f in DATA.iterdir():
+                if f.suffix in (".pb", ".params", ".done", ".csv") and not f.name.endswith(".feed.pb"):
+                    shutil.copy(f, tmp / f.name)
+            full = (tmp / "phi0.580.pb").read_bytes()
+            # A run still being written: one complete frame and half of the next.
+            length, shift, i = 0, 0, 0
+            while full[i] & 0x80:
+                length |= (full[i] & 0x7F) << shift
+                shift, i = shift + 7, i + 1
+            length |= full[i] << shift
+            first = i + 1 + length
+            (tmp / "phi0.580.pb").write_bytes(full[:first + (len(full) - first) // 2])
+            (tmp / "phi0.580.done").unlink()
+            script = [str(ROOT / "scripts" / "paper-runs.sh"), "--preset", "small", "--data-dir", str(tmp)]
+            partial = subprocess.run(script + ["--partial"], capture_output=True, text=True, timeout=120)
+            self.assertEqual(partial.returncode, 0, partial.stderr)
+            self.assertIn("small-phi0.580-0-1", partial.stdout)
+            (tmp / "phi0.580.pb").write_bytes(full)
+            (tmp / "phi0.580.done").touch()
+            finished = subprocess.run(script, capture_output=True, text=True, timeout=120)
+            self.assertEqual(finished.returncode, 0, finished.stderr)
+            self.assertIn("small-phi0.580-1-3", finished.stdout)
+            self.assertIn("phi0.560: already in the store", finished.stdout)
+            with sqlite3.connect(f"file:{tmp / 'arches.db'}?mode=ro", uri=True) as db:
+                rows = db.execute("SELECT sequence, COUNT(*) FROM configurations c JOIN configuration_results r "
+                                  "ON r.config_id = c.config_id WHERE run_id = 'small-phi0.580' GROUP BY sequence").fetchall()
+                self.assertEqual(rows, [(0, 1), (1, 1), (2, 1)])
 
     def _counts(self):
         with sqlite3.connect(f"file:{DB}?mode=ro", uri=True) as db:
