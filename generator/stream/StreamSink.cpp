@@ -72,8 +72,8 @@ transport::ProducerSummary StreamSink::finish() {
 }
 
 void StreamSink::loop(std::promise<void>& ready) {
+  zmq::context_t context(1);  // declared first: it must outlive the producer's sockets
   std::unique_ptr<transport::Producer> producer;
-  zmq::context_t context(1);
   try {
     transport::ProducerOptions p;
     p.work_endpoint = options_.work_endpoint;

@@ -160,15 +160,23 @@ std::uint64_t Producer::send(std::string configuration_bytes) {
   ++next_item_;
   serviceControl(milliseconds(0));
   // Resends requested mid-run go out between fresh items.
-  while (!resend_queue_.empty()) {
+  sendQueuedResends(Clock::time_point::max(), true);
+  return item;
+}
+
+void Producer::sendQueuedResends(Clock::time_point deadline, bool interruptible) {
+  while (!resend_queue_.empty() && !complete_) {
     const auto it = resend_queue_.begin();
     const auto kept = retained_.find(it->first);
-    if (kept != retained_.end() && pushWork(workFrame(kept->first, kept->second), Clock::time_point::max(), true))
-      ++resent_;
+    if (kept != retained_.end() && pushWork(workFrame(kept->first, kept->second), deadline, interruptible)) ++resent_;
     resend_queue_.erase(it);
-    if (ShutdownSignal::requested()) break;
+    if (Clock::now() >= deadline || (interruptible && ShutdownSignal::requested())) break;
   }
-  return item;
+}
+
+void Producer::idle(milliseconds wait) {
+  serviceControl(wait);
+  sendQueuedResends(Clock::time_point::max(), true);
 }
 
 ProducerSummary Producer::finish() {
@@ -182,14 +190,7 @@ ProducerSummary Producer::finish() {
   };
   while (!complete_ && Clock::now() < deadline_for()) {
     serviceControl(milliseconds(50));
-    while (!resend_queue_.empty() && !complete_) {
-      const auto it = resend_queue_.begin();
-      const auto kept = retained_.find(it->first);
-      if (kept != retained_.end() && pushWork(workFrame(kept->first, kept->second), deadline_for(), false))
-        ++resent_;
-      resend_queue_.erase(it);
-      if (Clock::now() >= deadline_for()) break;
-    }
+    sendQueuedResends(deadline_for(), false);
   }
   ProducerSummary summary;
   summary.items = next_item_;

@@ -60,6 +60,10 @@ class Producer {
   // answering the store meanwhile. Returns the item index. Throws Interrupted on a signal.
   std::uint64_t send(std::string configuration_bytes);
 
+  // Serves the control channel (statuses, resend requests, heartbeats) for up to `wait`; for
+  // producers whose next item takes a while to compute.
+  void idle(std::chrono::milliseconds wait);
+
   // Announces the end (expected count) and serves resend requests until the store reports
   // the stream complete, the timeout passes, or a signal arrives.
   ProducerSummary finish();
@@ -72,6 +76,7 @@ class Producer {
   void sendControl(const v1::Envelope& envelope);
   void sendStartOrHeartbeat();
   void serviceControl(std::chrono::milliseconds wait);
+  void sendQueuedResends(std::chrono::steady_clock::time_point deadline, bool interruptible);
   void handleStatus(const v1::StreamStatus& status);
   bool pushWork(zmq::message_t frame, std::chrono::steady_clock::time_point deadline,
                 bool interruptible);
