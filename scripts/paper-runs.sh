@@ -93,10 +93,13 @@ log "data in $DATA, store $DB"
 # Each run records its parameters in <name>.params when it starts and writes <name>.done when it
 # finishes. A finished run with the same parameters is skipped; different parameters in the same
 # data directory are refused rather than mixed.
+# The generator's own hash is part of the parameters: presets are calibrated inside it, so the same
+# flags from another build may mean other physics, and a resumed run must continue the same one.
+GEN_HASH=$(sha256sum "$GEN" | cut -c1-16)
 claim() {  # $1 = name, $2 = parameter string; returns 0 if the run still has to be made
-  local name=$1 params=$2
+  local name=$1 params="$2 generator-sha256=$GEN_HASH"
   if [[ -f "$DATA/$name.params" && "$(cat "$DATA/$name.params")" != "$params" ]]; then
-    die "$DATA/$name was made with other parameters ($(cat "$DATA/$name.params")); use another --data-dir"
+    die "$DATA/$name was made with other parameters or another generator build ($(cat "$DATA/$name.params")); use another --data-dir"
   fi
   echo "$params" > "$DATA/$name.params"
   [[ ! -f "$DATA/$name.done" ]]

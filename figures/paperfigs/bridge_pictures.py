@@ -71,6 +71,7 @@ def fig02_bridges(store: Store, out: Path, o: Options) -> dict:
     panels = []
     for k, wanted in enumerate(PANELS):
         ax = fig.add_subplot(1, 2, k + 1, projection="3d")
+        ax.computed_zorder = False   # draw in call order, so the axis stays visible over the spheres
         row = _find(store, wanted)
         if row is None:
             ax.set_title(f"no bridge of size/base {wanted} in the data")

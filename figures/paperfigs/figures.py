@@ -120,6 +120,25 @@ def size_distribution_matrix(run: RunData) -> tuple[np.ndarray, np.ndarray]:
     return n[1:], p[:, 1:]
 
 
+def tail_bins(n: np.ndarray, p: np.ndarray, start: float, factor: float = 1.3) -> dict:
+    """Beyond `start`, most sizes occur in few configurations: p(n) averaged over logarithmic bins
+    of n (sum of p over the bin / number of sizes in it), per configuration, then mean and standard
+    deviation over configurations. Drawn as open symbols."""
+    edges = [int(start) + 1]
+    while edges[-1] <= n.max():
+        edges.append(max(edges[-1] + 1, int(round(edges[-1] * factor))))
+    out = {"edges": edges, "x": [], "y": [], "yerr": []}
+    for lo, hi in zip(edges[:-1], edges[1:]):
+        cols = (n >= lo) & (n < hi)
+        per_config = p[:, cols].sum(axis=1) / (hi - lo)
+        mean, std, _ = mean_std(per_config[:, None])
+        if mean[0] > 0:
+            out["x"].append(float(np.sqrt(lo * (hi - 1))))
+            out["y"].append(float(mean[0]))
+            out["yerr"].append(float(std[0]))
+    return out
+
+
 def fig04_size_distribution(runs: list[RunData], out: Path, o: Options) -> dict:
     fig, ax = plt.subplots(figsize=(5.5, 4.2))
     series = []
@@ -127,13 +146,18 @@ def fig04_size_distribution(runs: list[RunData], out: Path, o: Options) -> dict:
         n, p = size_distribution_matrix(run)
         mean, std, _ = mean_std(p)
         keep = mean > 0
-        ax.errorbar(n[keep], mean[keep], yerr=std[keep], ls="none", ms=4, capsize=2, label=run.label, **_style(i))
+        single = keep & (n <= o.size_fit[1])
+        ax.errorbar(n[single], mean[single], yerr=std[single], ls="none", ms=4, capsize=2, label=run.label, **_style(i))
+        tail = tail_bins(n, p, o.size_fit[1])
+        if tail["x"]:
+            ax.errorbar(tail["x"], tail["y"], yerr=tail["yerr"], ls="none", ms=5, capsize=2, mfc="none", **_style(i))
         fit = power_law_fit(n, mean, *o.size_fit)
         if fit:
             fit["exponent_bootstrap_std"], fit["bootstrap_resamples"] = bootstrap_exponent(n, p, *o.size_fit, True, o.bootstrap)
             xs = np.array(o.size_fit, dtype=float)
             ax.plot(xs, fit["prefactor"] * xs ** fit["exponent"], ls="--", color=COLOURS[i % len(COLOURS)], lw=1)
-        series.append({**_series_base(run), "x": _list(n[keep]), "y": _list(mean[keep]), "yerr": _list(std[keep]), "fit": fit})
+        series.append({**_series_base(run), "x": _list(n[keep]), "y": _list(mean[keep]), "yerr": _list(std[keep]), "fit": fit,
+                       "tail_log_bins": tail})
     if series and series[0]["fit"]:
         f = series[0]["fit"]
         _reference_line(ax, o.size_fit, -1.0, (o.size_fit[0], f["prefactor"] * o.size_fit[0] ** f["exponent"]), "paper: n^-1.0")
@@ -141,9 +165,11 @@ def fig04_size_distribution(runs: list[RunData], out: Path, o: Options) -> dict:
     ax.set_yscale("log")
     ax.set_xlabel("bridge size n")
     ax.set_ylabel("p(n) = n N(n) / N_tot")
-    ax.set_title(f"Fig. 4: size distribution (fits, dashed: n = {o.size_fit[0]:g}–{o.size_fit[1]:g})")
+    ax.set_title(f"Fig. 4: size distribution (fits, dashed: n = {o.size_fit[0]:g}–{o.size_fit[1]:g};\n"
+                 f"open: log-binned beyond n = {o.size_fit[1]:g})", fontsize=10)
     ax.legend(frameon=False, fontsize=8)
-    data = {"quantity": "p(n) = n N(n) / n_mobile per configuration (stabilised bridges), mean over configurations",
+    data = {"quantity": "p(n) = n N(n) / n_mobile per configuration (stabilised bridges), mean over configurations; "
+                        "x/y/yerr: every size, tail_log_bins: the drawn log-binned tail",
             "error": "standard deviation over configurations; exponent uncertainty: bootstrap over configurations",
             "series": series}
     save(fig, data, out, "fig04_size_distribution", o)
