@@ -1,0 +1,292 @@
+"""End-to-end tests of the arches pipeline with the real executables: nothing lost (every
+configuration stored exactly once, also with an analyzer or the store SIGKILLed mid-run),
+nothing let in (bad frames on every socket are rejected, counted, and harm nothing), and
+replay under new analysis ids. Run by ctest, one test case per ctest entry."""
+import json
+import math
+import os
+import random
+import re
+import signal
+import subprocess
+import sys
+import time
+import unittest
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from pipeline_harness import PipelineTest, read_delimited, write_delimited  # noqa: E402
+
+
+def copies(configs, count, run_id):
+    """`count` configurations for one run, cycling through `configs`, sequences 0..count-1."""
+    out = []
+    for k in range(count):
+        c = type(configs[0])()
+        c.CopyFrom(configs[k % len(configs)])
+        c.run_id = run_id
+        c.sequence = k
+        c.cycle = k
+        out.append(c)
+    return out
+
+
+RESULT_COLUMNS = ("phi_bulk, z_mean_eq1, z_mean_contacts, p_alpha0, p_alpha1, p_alpha2, p_alpha3, "
+                  "n_unstabilised, n_bridges, n_stabilised")
+BRIDGE_COLUMNS = ("label, size, base_count, members, base, com_x, com_y, com_z, axis_x, axis_y, axis_z, "
+                  "theta, inertia, sharpness, string_like")
+
+
+def same(a, b):
+    if isinstance(a, float) or isinstance(b, float):
+        if a is None or b is None:
+            return a is None and b is None
+        return math.isclose(a, b, rel_tol=1e-12, abs_tol=1e-12)
+    return a == b
+
+
+class EndToEnd(PipelineTest):
+    def test_end_to_end_two_generators_two_workers(self):
+        p = self.p
+        store = p.start_store("--exit-after-streams", "2")
+        works = [p.endpoint("gen1"), p.endpoint("gen2")]
+        for name in ("w1", "w2"):
+            p.start_worker(name, *works)
+        gens = []
+        for i, work in enumerate(works):
+            out = os.path.join(p.dir, f"run{i}.pb")
+            gens.append((out, p.spawn(f"gen{i}", [
+                p.generator, "shake", "--n", "200", "--lx", "4", "--ly", "4", "--cycles", "8",
+                "--sample-every", "1", "--mc-sweeps", "30", "-A", "0.1", "--seed", str(i + 1),
+                "--run-id", f"e2e-{i}", "-o", out, "--stream", work, "--store-control", p.control])))
+        for out, proc in gens:
+            self.assertEqual(p.wait(proc), 0, p.read_log(proc.log_name))
+        self.assertEqual(p.wait(store), 0, p.read_log("store"))
+
+        analysed = 0
+        for i, (out, _) in enumerate(gens):
+            configs = read_delimited(out)
+            self.assertEqual(len(configs), 8)
+            rows = p.query("SELECT c.sequence, COUNT(*) FROM configurations c JOIN configuration_results r "
+                           "ON r.config_id = c.config_id WHERE c.run_id = ? GROUP BY c.sequence "
+                           "ORDER BY c.sequence", (f"e2e-{i}",))
+            self.assertEqual(rows, [(k, 1) for k in range(8)], "every configuration exactly once")
+            # The file-mode analyzer on the same configurations gives the same descriptors.
+            text = subprocess.run([p.analyzer, "analyze", "-i", out], check=True, capture_output=True,
+                                  text=True).stdout
+            expected = json.loads(text)
+            for a in expected:
+                seq = int(a["sequence"])
+                stored = p.query(f"SELECT {RESULT_COLUMNS} FROM configuration_stats WHERE run_id = ? "
+                                 "AND sequence = ?", (f"e2e-{i}", seq))[0]
+                want = (a.get("phi_bulk"), a.get("z_mean_eq1"), a.get("z_mean_contacts"),
+                        *a.get("p_alpha", [0, 0, 0, 0]), a.get("n_unstabilised", 0), a.get("n_bridges", 0),
+                        a.get("n_stabilised", 0))
+                for got, exp in zip(stored, want):
+                    self.assertTrue(same(float(got) if isinstance(exp, float) else got, exp),
+                                    f"run {i} seq {seq}: stored {stored} vs analyzer {want}")
+                bridges = p.query(f"SELECT {BRIDGE_COLUMNS} FROM bridges b JOIN configurations c "
+                                  "ON c.config_id = b.config_id WHERE c.run_id = ? AND c.sequence = ? "
+                                  "ORDER BY label", (f"e2e-{i}", seq))
+                self.assertEqual(len(bridges), len(a.get("bridges", [])))
+                for row, b in zip(bridges, a.get("bridges", [])):
+                    self.assertEqual(row[1], b.get("size", 0))
+                    self.assertEqual(json.loads(row[3]), b.get("members", []))
+                    self.assertEqual(json.loads(row[4]), b.get("base", []))
+                    if b.get("axis_defined"):
+                        self.assertTrue(same(row[11], b.get("theta", 0.0)), f"theta {row[11]} vs {b.get('theta')}")
+                        self.assertTrue(same(row[12], b.get("inertia", 0.0)))
+                    self.assertEqual(bool(row[14]), bool(b.get("string_like", False)))
+                analysed += 1
+        self.assertEqual(analysed, 16)
+        self.assertGreater(p.query("SELECT COUNT(*) FROM bridges WHERE size >= 2")[0][0], 0,
+                           "shaken packings hold bridges of two or more spheres")
+        self.assertEqual(p.query("PRAGMA integrity_check"), [("ok",)])
+
+
+class Failures(PipelineTest):
+    def make_items(self, count, run_id):
+        # Deposits of 2000 spheres take the worker ~15 ms each, long enough to kill it mid-run.
+        base = read_delimited(self.p.generate_sequential(os.path.join(self.p.dir, "seed.pb"), seed=3, n=2000,
+                                                         side=6))
+        path = os.path.join(self.p.dir, "items.pb")
+        write_delimited(path, copies(base, count, run_id))
+        return path
+
+    def assert_complete(self, run_id, count):
+        rows = self.p.query("SELECT c.sequence, COUNT(*) FROM configurations c JOIN configuration_results r "
+                            "ON r.config_id = c.config_id WHERE c.run_id = ? GROUP BY c.sequence", (run_id,))
+        self.assertEqual(sorted(rows), [(k, 1) for k in range(count)])
+        self.assertEqual(self.p.query("SELECT COUNT(*), COUNT(DISTINCT run_id || '#' || sequence) "
+                                      "FROM configurations"), [(count, count)])
+        self.assertEqual(self.p.query("PRAGMA integrity_check"), [("ok",)])
+
+    def test_analyzer_sigkill_mid_run(self):
+        p, count = self.p, 120
+        items = self.make_items(count, "killed-worker")
+        store = p.start_store("--exit-after-streams", "1")
+        work = p.endpoint("work")
+        feed = p.feed([items], work, "kill-analyzer")   # waits for a worker with every item ready
+        doomed = p.start_worker("doomed", work)
+        p.wait_for(lambda: "pulling from" in p.read_log("doomed"), what="the doomed worker to connect")
+        # A moment to take items off the producer (it analyses one in ~15 ms), then frozen so
+        # those in its queues are still there when it dies.
+        time.sleep(0.15)
+        doomed.send_signal(signal.SIGSTOP)
+        time.sleep(0.3)
+        doomed.send_signal(signal.SIGKILL)
+        doomed.wait()
+        p.start_worker("survivor", work)
+        self.assertEqual(p.wait(feed), 0, p.read_log("feed"))
+        self.assertEqual(p.wait(store), 0)
+        self.assert_complete("killed-worker", count)
+        summary = p.read_log("feed").strip().splitlines()[-1]
+        resent = int(re.search(r"(\d+) re-sent", summary).group(1))
+        self.assertGreater(resent, 0, "the killed worker's queue was lost and re-sent: " + summary)
+        self.assertIn("asking for", p.read_log("store"))
+
+    def test_store_sigkill_and_restart(self):
+        p, count = self.p, 120
+        items = self.make_items(count, "killed-store")
+        store = p.start_store()
+        work = p.endpoint("work")
+        p.start_worker("w1", work)
+        p.start_worker("w2", work)
+        feed = p.feed([items], work, "kill-store")
+        p.wait_for(lambda: p.query("SELECT COUNT(*) FROM configuration_results")[0][0] >= 1,
+                   what="the first stored result")
+        store.send_signal(signal.SIGKILL)
+        store.wait()
+        before = p.query("SELECT COUNT(*) FROM configuration_results")[0][0]
+        self.assertEqual(p.query("PRAGMA integrity_check"), [("ok",)])
+        time.sleep(0.5)
+        store = p.start_store("--exit-after-streams", "1", name="store-restarted")
+        self.assertEqual(p.wait(feed), 0, p.read_log("feed") + p.read_log("store-restarted"))
+        self.assertEqual(p.wait(store), 0)
+        self.assertLess(before, count, "the kill landed mid-run")
+        self.assert_complete("killed-store", count)
+        self.assertEqual(p.query("SELECT COUNT(*) FROM analyses"), [(1,)])
+        self.assertEqual(p.query("SELECT COUNT(*) FROM spheres")[0][0],
+                         p.query("SELECT SUM(n_mobile + n_base) FROM configurations")[0][0])
+
+
+class Replay(PipelineTest):
+    def test_replay_twice(self):
+        p = self.p
+        items = os.path.join(p.dir, "items.pb")
+        write_delimited(items, copies(read_delimited(p.generate_shaken(os.path.join(p.dir, "s.pb"), seed=5)),
+                                      10, "replayed"))
+        store = p.start_store()
+        work, again = p.endpoint("work"), p.endpoint("replay")
+        p.start_worker("w1", work, again)
+        p.start_worker("w2", work, again)
+        self.assertEqual(p.wait(p.feed([items], work, "original")), 0, p.read_log("feed"))
+        snapshot = lambda a: p.query(f"SELECT config_id, {RESULT_COLUMNS} FROM configuration_results "
+                                     "WHERE analysis_id = ? ORDER BY config_id", (a,))
+        bridges = lambda a: p.query(f"SELECT config_id, {BRIDGE_COLUMNS} FROM bridges WHERE analysis_id = ? "
+                                    "ORDER BY config_id, label", (a,))
+        original, original_bridges = snapshot(1), bridges(1)
+        self.assertEqual(len(original), 10)
+        for k in (1, 2):
+            proc = p.replay(again, "--run", "replayed", name=f"replay{k}")
+            self.assertEqual(p.wait(proc), 0, p.read_log(f"replay{k}"))
+            self.assertIn(f"analysis_id {k + 1}, complete", p.read_log(f"replay{k}"))
+        self.assertEqual(p.query("SELECT analysis_id, kind FROM analyses ORDER BY analysis_id"),
+                         [(1, "run"), (2, "replay"), (3, "replay")])
+        self.assertEqual(snapshot(1), original, "old results untouched")
+        self.assertEqual(bridges(1), original_bridges)
+        for a in (2, 3):
+            self.assertEqual(snapshot(a), original, f"analysis {a} has identical descriptors")
+            self.assertEqual(bridges(a), original_bridges)
+        self.assertEqual(p.query("SELECT COUNT(*) FROM configurations"), [(10,)], "raw bytes stored once")
+        # A cycle range and a parameterised condition select subsets.
+        proc = p.replay(again, "--run", "replayed", "--cycles", "2:4", name="replay-range")
+        self.assertEqual(p.wait(proc), 0)
+        self.assertEqual(p.query("SELECT COUNT(*) FROM configuration_results WHERE analysis_id = 4"), [(3,)])
+        proc = p.replay(again, "--where", "analysis_id = :p1 AND sequence < :p2", "--param", "1",
+                        "--param", "5", name="replay-where")
+        self.assertEqual(p.wait(proc), 0, p.read_log("replay-where"))
+        self.assertEqual(p.query("SELECT COUNT(*) FROM configuration_results WHERE analysis_id = 5"), [(5,)])
+        # A condition that is not read-only SQL is refused before anything is sent.
+        proc = p.replay(again, "--where", "1); DELETE FROM runs; --", name="replay-evil")
+        self.assertNotEqual(p.wait(proc), 0)
+        self.assertEqual(p.query("SELECT COUNT(*) FROM runs"), [(1,)])
+        p.stop(store)
+
+
+class BadInput(PipelineTest):
+    def test_bad_input_on_every_socket(self):
+        import zmq
+        from arches.v1 import pipeline_pb2
+        p = self.p
+        limit = 1 << 20
+        store = p.start_store("--max-message-bytes", str(limit))
+        work, attack = p.endpoint("work"), p.endpoint("attack")
+        worker = p.start_worker("w1", work, attack, extra=("--max-message-bytes", str(limit)))
+        items = os.path.join(p.dir, "items.pb")
+        good = read_delimited(p.generate_shaken(os.path.join(p.dir, "s.pb"), seed=7, cycles=3))
+        write_delimited(items, copies(good, 3, "good"))
+        self.assertEqual(p.wait(p.feed([items], work, "before")), 0, p.read_log("feed"))
+        before = p.query(f"SELECT {RESULT_COLUMNS} FROM configuration_results ORDER BY config_id")
+
+        rng = random.Random(1)
+        ctx = zmq.Context()
+        valid_result = pipeline_pb2.Envelope(protocol_version=1)
+        valid_result.result.stream_id = "attack"
+        valid_result.result.item = 0
+        valid_result.result.configuration = good[0].SerializeToString()
+        valid_result.result.analysis.run_id = good[0].run_id
+        valid_result.result.analysis.n_mobile = len(good[0].positions) // 3
+        valid_result.result.analysis.sphere_alpha.extend([0, 1])  # wrong length: inconsistent
+        bad_config = type(good[0])()
+        bad_config.CopyFrom(good[0])
+        del bad_config.supports[-1]                                 # supports not 3 per sphere
+        valid_work = pipeline_pb2.Envelope(protocol_version=1)
+        valid_work.work.stream_id = "attack"
+        valid_work.work.configuration = bad_config.SerializeToString()
+        garbage = [bytes(rng.getrandbits(8) for _ in range(200)),
+                   valid_result.SerializeToString()[:37],
+                   b"\xff" * (limit + limit // 2)]
+
+        results = ctx.socket(zmq.PUSH)
+        results.connect(p.results)
+        for frame in garbage + [valid_result.SerializeToString(), valid_work.SerializeToString()]:
+            results.send(frame)
+        control = ctx.socket(zmq.DEALER)
+        control.connect(p.control)
+        end = pipeline_pb2.Envelope(protocol_version=1)
+        end.end.stream_id = "before"
+        end.end.expected_items = 1  # contradicts the 3 items already stored
+        for frame in garbage + [end.SerializeToString(), valid_work.SerializeToString()]:
+            control.send(frame)
+        control.send_multipart([b"two", b"frames"])
+        to_worker = ctx.socket(zmq.PUSH)
+        to_worker.bind(attack)
+        for frame in garbage + [valid_work.SerializeToString(), valid_result.SerializeToString()]:
+            to_worker.send(frame)
+        time.sleep(1.5)
+        for s in (results, control, to_worker):
+            s.close(linger=1000)
+        ctx.term()
+
+        self.assertIsNone(store.poll(), "store still running")
+        self.assertIsNone(worker.poll(), "worker still running")
+        # The pipeline still works and nothing stored was damaged.
+        write_delimited(items, copies(good, 3, "after"))
+        self.assertEqual(p.wait(p.feed([items], work, "after", name="feed-after")), 0, p.read_log("feed-after"))
+        self.assertEqual(p.query(f"SELECT {RESULT_COLUMNS} FROM configuration_results WHERE analysis_id = 1 "
+                                 "ORDER BY config_id"), before)
+        self.assertEqual(p.query("SELECT COUNT(*) FROM configuration_results"), [(6,)])
+        self.assertEqual(p.query("PRAGMA integrity_check"), [("ok",)])
+        self.assertEqual(p.stop(store), 0)
+        self.assertEqual(p.stop(worker), 0)
+        store_log, worker_log = p.read_log("store"), p.read_log("w1")
+        for category in ("undecodable", "oversized", "inconsistent", "unexpected", "malformed"):
+            self.assertIn(f"rejected {category}", store_log, category)
+        for category in ("undecodable", "oversized", "invalid-configuration", "unexpected"):
+            self.assertIn(f"rejected {category}", worker_log, category)
+        summary = [l for l in store_log.splitlines() if "[store] stopped" in l][-1]
+        self.assertRegex(summary, r"oversized=2 ")  # one on each of the store's sockets
+
+
+if __name__ == "__main__":
+    unittest.main()
