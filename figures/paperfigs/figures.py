@@ -14,8 +14,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from .statistics import (bootstrap_exponent, histograms, mean_std, per_config_mean,  # noqa: E402
-                         pooled_histogram, power_law_fit, smoothed_mode)
+from .statistics import (bootstrap_exponent, histograms, integrated_autocorrelation_time,  # noqa: E402
+                         mean_std, per_config_mean, pooled_histogram, power_law_fit, smoothed_mode)
 from .store import RunData  # noqa: E402
 
 COLOURS = ["tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown", "tab:pink"]
@@ -398,14 +398,20 @@ def figS1_steady_state(runs, out, o, cycle_series: dict[str, Path] | None = None
     for i, run in enumerate(_shaken(runs)):
         colour = COLOURS[i % len(COLOURS)]
         csv = (cycle_series or {}).get(run.run_id)
+        tau = {}
         if csv and Path(csv).is_file():
             table = np.genfromtxt(csv, delimiter=",", names=True)
             a1.plot(table["cycle"], table["phi"], color=colour, lw=0.4, alpha=0.5)
             a2.plot(table["cycle"], table["z_mean"], color=colour, lw=0.4, alpha=0.5)
+            # Correlation in cycles over the sampled stretch: is the sampling interval long enough?
+            steady = table["cycle"] >= np.min(run.cycle)
+            tau = {"phi": integrated_autocorrelation_time(table["phi"][steady]),
+                   "z_mean": integrated_autocorrelation_time(table["z_mean"][steady]),
+                   "cycles": int(steady.sum())}
         a1.plot(run.cycle, run.phi, ls="none", label=run.label, **_style(i), ms=3)
         a2.plot(run.cycle, run.z_eq1, ls="none", **_style(i), ms=3)
         series.append({**_series_base(run), "cycle": _list(run.cycle), "phi_bulk": _list(run.phi), "z_eq1": _list(run.z_eq1),
-                       "cycle_series_csv": str(csv) if csv else None})
+                       "cycle_series_csv": str(csv) if csv else None, "autocorrelation_time_cycles": tau})
     a1.set_ylabel("φ (bulk)")
     a2.set_ylabel("⟨Z⟩ (Eq. 1)")
     a2.set_xlabel("shaking cycle")

@@ -128,3 +128,21 @@ def lag1_autocorrelation(series: np.ndarray) -> float:
         return float("nan")
     d = s - s.mean()
     return float(np.sum(d[:-1] * d[1:]) / np.sum(d * d))
+
+
+def integrated_autocorrelation_time(series: np.ndarray) -> float:
+    """τ = 1 + 2 Σ ρ(k), summed while ρ(k) stays positive: samples τ apart are roughly independent,
+    so a series of length L holds about L/τ independent values."""
+    s = np.asarray(series, dtype=float)
+    s = s[~np.isnan(s)]
+    if len(s) < 4 or np.std(s) == 0:
+        return float("nan")
+    d = s - s.mean()
+    var = np.dot(d, d) / len(d)
+    tau = 1.0
+    for k in range(1, len(d) // 2):
+        rho = np.dot(d[:-k], d[k:]) / (len(d) - k) / var
+        if rho <= 0:
+            break
+        tau += 2.0 * rho
+    return float(tau)

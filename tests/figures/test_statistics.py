@@ -11,7 +11,8 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "figures"))
 
 from paperfigs.bridge_pictures import unwrap  # noqa: E402
-from paperfigs.statistics import (bootstrap_exponent, histograms, lag1_autocorrelation, mean_std,  # noqa: E402
+from paperfigs.statistics import (bootstrap_exponent, histograms, integrated_autocorrelation_time,  # noqa: E402
+                                  lag1_autocorrelation, mean_std,
                                   per_config_mean, pooled_histogram, power_law_fit, smoothed_mode)
 
 
@@ -89,6 +90,16 @@ class Averages(unittest.TestCase):
         spike = np.full(1500, 0.125)     # like the σ³/8 spike of sequential tetrahedra
         mode = smoothed_mode(np.concatenate([broad, spike]), 0.003, 0.0, 1 / 6)
         self.assertAlmostEqual(mode, 0.139, delta=0.003)
+
+    def test_autocorrelation_time_of_an_ar1_series(self):
+        # x_t = a x_{t-1} + noise has ρ(k) = a^k, so τ = (1 + a) / (1 - a): 3 for a = 0.5.
+        rng = np.random.default_rng(5)
+        x = np.zeros(200000)
+        noise = rng.normal(size=len(x))
+        for t in range(1, len(x)):
+            x[t] = 0.5 * x[t - 1] + noise[t]
+        self.assertAlmostEqual(integrated_autocorrelation_time(x), 3.0, delta=0.15)
+        self.assertAlmostEqual(integrated_autocorrelation_time(rng.normal(size=100000)), 1.0, delta=0.05)
 
     def test_lag1_autocorrelation(self):
         rng = np.random.default_rng(4)
