@@ -32,8 +32,10 @@ GROUP BY b.config_id, b.size
 ORDER BY b.config_id, b.size;
 
 -- name: multi_bridges
--- Real bridges (n >= 2) with their descriptors; the geometry is NULL where the axis is undefined.
-SELECT b.config_id, b.label, b.size, b.base_count, b.string_like, b.axis_defined,
+-- Real bridges (n >= 2) with their descriptors. The figures use the geometry only where the axis
+-- is defined and the bridge does not close on itself around the periodic box (wraps: its geometry
+-- is then that of a spanning tree, docs/analyzer.md).
+SELECT b.config_id, b.label, b.size, b.base_count, b.string_like, b.axis_defined, b.wraps,
        b.com_z, b.theta, b.inertia, b.sharpness
 FROM bridges b
 JOIN chosen ch ON ch.config_id = b.config_id AND ch.analysis_id = b.analysis_id

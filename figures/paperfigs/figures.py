@@ -179,9 +179,9 @@ def fig04_size_distribution(runs: list[RunData], out: Path, o: Options) -> dict:
 # Figs. 5 and 6 -----------------------------------------------------------------------------------
 def _by_size(run: RunData, quantity: str) -> tuple[np.ndarray, np.ndarray]:
     """Sizes n >= 2 present and the K x sizes matrix of the per-configuration mean of a bridge
-    descriptor over the bridges of that size with a defined main axis."""
+    descriptor over the bridges of that size with a defined main axis that do not wrap."""
     b = run.bridges
-    use = b["axis_defined"] & ~np.isnan(b[quantity])
+    use = b["geometric"] & ~np.isnan(b[quantity])
     sizes = np.unique(b["size"][use])
     return sizes, per_config_mean(b["config"][use], b[quantity][use], b["size"][use], sizes, run.configurations)
 
@@ -210,7 +210,7 @@ def _descriptor_vs_size(runs, out, o, quantity, fit_range, paper_exponent, ylabe
     ax.set_ylabel(ylabel)
     ax.set_title(f"{title} (fits, dashed: n = {fit_range[0]:g}–{fit_range[1]:g})")
     ax.legend(frameon=False, fontsize=8)
-    data = {"quantity": f"bridges.{quantity} of bridges with n >= 2 and a defined axis: per-configuration mean "
+    data = {"quantity": f"bridges.{quantity} of bridges with n >= 2, a defined axis and wraps = 0: per-configuration mean "
                         "for each n, then mean over the configurations that have such bridges",
             "error": "standard deviation over configurations; exponent uncertainty: bootstrap over configurations",
             "series": series}
@@ -231,7 +231,7 @@ def fig06_sharpness(runs, out, o):
 # Fig. 7 ------------------------------------------------------------------------------------------
 def _theta_deg(run: RunData) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     b = run.bridges
-    use = b["axis_defined"] & ~np.isnan(b["theta"])
+    use = b["geometric"] & ~np.isnan(b["theta"])
     return b["config"][use], np.degrees(b["theta"][use]), b["size"][use]
 
 
@@ -260,7 +260,7 @@ def fig07_theta(runs, out, o):
     ax.set_title("Fig. 7: orientation of bridges (n ≥ 2)")
     ax.set_xlim(0, 90)
     ax.legend(frameon=False)
-    data = {"quantity": "density of bridges.theta (degrees) per configuration, n >= 2 with a defined axis; "
+    data = {"quantity": "density of bridges.theta (degrees) per configuration, n >= 2 with a defined axis, wraps = 0; "
                         f"bins of {o.theta_bin_deg:g} degrees; peak: maximum of a Gaussian KDE (3 degrees) of the pooled angles",
             "error": "standard deviation over configurations", "series": series}
     save(fig, data, out, "fig07_theta", o)
@@ -309,7 +309,7 @@ def fig09_theta_vs_height(runs, out, o):
     series = []
     for i, run in enumerate(_shaken(runs)):
         b = run.bridges
-        use = b["axis_defined"] & ~np.isnan(b["theta"]) & ~np.isnan(b["com_z"])
+        use = b["geometric"] & ~np.isnan(b["theta"]) & ~np.isnan(b["com_z"])
         slab = np.floor(b["com_z"][use] / o.slab).astype(int)
         m = per_config_mean(b["config"][use], np.degrees(b["theta"][use]), slab, np.arange(len(centres)), run.configurations)
         mean, std, _ = mean_std(m)
@@ -319,7 +319,7 @@ def fig09_theta_vs_height(runs, out, o):
     ax.set_ylabel("mean θ (degrees)")
     ax.set_title(f"Fig. 9: mean orientation against height ({o.slab:g}σ slabs)")
     ax.legend(frameon=False)
-    data = {"quantity": "mean bridges.theta (degrees) of bridges (n >= 2, defined axis) with com_z in each slab, "
+    data = {"quantity": "mean bridges.theta (degrees) of bridges (n >= 2, defined axis, wraps = 0) with com_z in each slab, "
                         "per configuration, then mean over configurations",
             "slab_edges": _list(edges), "error": "standard deviation over configurations", "series": series}
     save(fig, data, out, "fig09_theta_vs_height", o)
@@ -384,7 +384,8 @@ def fig11_theta_by_size(runs, out, o):
         series.append(entry)
     axes[0][0].set_ylabel("probability density (1/degree)")
     fig.suptitle("Fig. 11: orientation by bridge size", fontsize=10)
-    data = {"quantity": "density of bridges.theta (degrees) pooled over configurations, for each size and overall",
+    data = {"quantity": "density of bridges.theta (degrees) pooled over configurations, for each size and overall "
+                        "(defined axis, wraps = 0)",
             "error": "counting (Poisson) error of the pooled histogram: per-configuration histograms of one size "
                      "are mostly empty", "series": series}
     save(fig, data, out, "fig11_theta_by_size", o)

@@ -137,7 +137,11 @@ def load_run(store: Store, run: sqlite3.Row) -> RunData:
         "base_count": np.array([b["base_count"] for b in brows], dtype=int),
         "string_like": np.array([b["string_like"] for b in brows], dtype=bool),
         "axis_defined": np.array([b["axis_defined"] for b in brows], dtype=bool),
+        "wraps": np.array([b["wraps"] for b in brows], dtype=bool),
     }
+    # Where θ, M and sharpness mean what the paper means: a defined axis, a bridge not closing on
+    # itself through the periodic boundary.
+    bridges["geometric"] = bridges["axis_defined"] & ~bridges["wraps"]
     for name in ("com_z", "theta", "inertia", "sharpness"):
         bridges[name] = np.array([_float(b[name]) for b in brows], dtype=float)
 

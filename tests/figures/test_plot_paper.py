@@ -154,7 +154,7 @@ class PlotPaper(unittest.TestCase):
                 s = self.series(name, run)
                 rows = self.db.execute(
                     f"SELECT AVG(b.{column}) FROM bridges b JOIN configurations c ON c.config_id = b.config_id "
-                    "WHERE c.run_id = ? AND b.size = ? AND b.axis_defined = 1 GROUP BY b.config_id", (run, n)).fetchall()
+                    "WHERE c.run_id = ? AND b.size = ? AND b.axis_defined = 1 AND b.wraps = 0 GROUP BY b.config_id", (run, n)).fetchall()
                 mean, std = _sql_mean_std([r[0] for r in rows])
                 i = s["x"].index(n)
                 self.assertClose(s["y"][i], mean, f"{run} {column}({n})")
@@ -167,7 +167,7 @@ class PlotPaper(unittest.TestCase):
             rows = self.db.execute(
                 "SELECT AVG(degrees(b.theta) >= ? AND degrees(b.theta) < ?) / ? FROM bridges b "
                 "JOIN configurations c ON c.config_id = b.config_id WHERE c.run_id = ? AND b.size >= 2 "
-                "AND b.axis_defined = 1 GROUP BY b.config_id", (lo, hi, hi - lo, run)).fetchall()
+                "AND b.axis_defined = 1 AND b.wraps = 0 GROUP BY b.config_id", (lo, hi, hi - lo, run)).fetchall()
             mean, std = _sql_mean_std([r[0] for r in rows])
             i = s["x"].index(0.5 * (lo + hi))
             self.assertClose(s["y"][i], mean, f"{run} θ bin")
@@ -188,7 +188,7 @@ class PlotPaper(unittest.TestCase):
             self.assertClose(s["yerr"][0], std, f"{run} bridges per volume sd")
             rows = self.db.execute(
                 "SELECT AVG(degrees(b.theta)) FROM bridges b JOIN configurations c ON c.config_id = b.config_id "
-                "WHERE c.run_id = ? AND b.size >= 2 AND b.axis_defined = 1 AND b.com_z >= ? AND b.com_z < ? "
+                "WHERE c.run_id = ? AND b.size >= 2 AND b.axis_defined = 1 AND b.wraps = 0 AND b.com_z >= ? AND b.com_z < ? "
                 "GROUP BY b.config_id", (run, z0, z1)).fetchall()
             mean, std = _sql_mean_std([r[0] for r in rows])
             s = self.series("fig09_theta_vs_height", run)
@@ -215,7 +215,7 @@ class PlotPaper(unittest.TestCase):
             total, inside = self.db.execute(
                 "SELECT COUNT(*), SUM(degrees(b.theta) >= 15 AND degrees(b.theta) < 20) FROM bridges b "
                 "JOIN configurations c ON c.config_id = b.config_id WHERE c.run_id = ? AND b.size = 2 "
-                "AND b.axis_defined = 1", (run,)).fetchone()
+                "AND b.axis_defined = 1 AND b.wraps = 0", (run,)).fetchone()
             self.assertEqual(s["by_size"]["2"]["bridges"], total)
             self.assertClose(s["by_size"]["2"]["y"][s["x"].index(17.5)], inside / (total * 5.0), f"{run} n=2 θ")
 
