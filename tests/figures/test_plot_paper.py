@@ -219,6 +219,17 @@ class PlotPaper(unittest.TestCase):
             self.assertEqual(s["by_size"]["2"]["bridges"], total)
             self.assertClose(s["by_size"]["2"]["y"][s["x"].index(17.5)], inside / (total * 5.0), f"{run} n=2 θ")
 
+    def test_steady_state_series_equals_stored_configurations(self):
+        for run in self.shaken:
+            s = self.series("figS1_steady_state", run)
+            rows = self.db.execute(
+                "SELECT c.cycle, r.phi_bulk, r.z_mean_eq1 FROM configurations c JOIN configuration_results r "
+                "ON r.config_id = c.config_id WHERE c.run_id = ? ORDER BY c.sequence", (run,)).fetchall()
+            self.assertEqual(s["cycle"], [float(r[0]) for r in rows])
+            self.assertEqual(s["phi_bulk"], [r[1] for r in rows])
+            self.assertEqual(s["z_eq1"], [r[2] for r in rows])
+            self.assertGreaterEqual(s["autocorrelation_time_cycles"]["phi"], 1.0)
+
     def test_summary_equals_sphere_level_sql(self):
         summary = {r["run_id"]: r for r in json.loads((self.out / "summary.json").read_text())["runs"]}
         for run in self.shaken + ["small-sequential"]:
