@@ -1,0 +1,68 @@
+// LAMMPS dump and extended XYZ: the headers OVITO reads and one line per sphere with its bridge.
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+#include "StoreFixtures.h"
+#include "arches/store/Exporter.h"
+#include "arches/store/SqliteWriter.h"
+
+namespace arches::store {
+namespace {
+
+ExportData stored(testing::TempDatabase& tmp) {
+  Database db(tmp.path);
+  SqliteWriter writer(db);
+  const auto c = testing::smallConfiguration("r", 2);
+  writer.store(writer.ensureStream("s", v1::STREAM_KIND_RUN, {}).analysis_id, testing::smallResult("s", 0, c), c);
+  return loadForExport(db, "r", 2);
+}
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+TEST(Exporter, LammpsDump) {
+  testing::TempDatabase tmp;
+  std::ostringstream out;
+  writeLammpsDump(out, stored(tmp));
+  const auto l = lines(out.str());
+  ASSERT_EQ(l.size(), 9u + 4u);
+  EXPECT_EQ(l[0], "ITEM: TIMESTEP");
+  EXPECT_EQ(l[1], "20");
+  EXPECT_EQ(l[3], "4");
+  EXPECT_EQ(l[4], "ITEM: BOX BOUNDS pp pp ff");
+  EXPECT_EQ(l[5], "0 4");
+  EXPECT_EQ(l[8], "ITEM: ATOMS id type x y z radius bridge");
+  EXPECT_EQ(l[9], "1 1 0.5 0.5 0.5 0.5 0");
+  EXPECT_EQ(l[10], "2 1 1.5 0.5 0.5 0.5 1");
+  EXPECT_EQ(l[12], "4 2 3 3 0.5 0.5 -1") << "base sphere: type 2, no bridge";
+}
+
+TEST(Exporter, ExtendedXyz) {
+  testing::TempDatabase tmp;
+  std::ostringstream out;
+  writeExtendedXyz(out, stored(tmp));
+  const auto l = lines(out.str());
+  ASSERT_EQ(l.size(), 2u + 4u);
+  EXPECT_EQ(l[0], "4");
+  EXPECT_NE(l[1].find("Lattice=\"4 0 0 0 4 0 0 0 "), std::string::npos);
+  EXPECT_NE(l[1].find("pbc=\"T T F\""), std::string::npos);
+  EXPECT_NE(l[1].find("Properties=species:S:1:pos:R:3:radius:R:1:bridge:I:1:fixed:I:1"), std::string::npos);
+  EXPECT_EQ(l[4], "M 1 0.5 1.3 0.5 0 0");
+  EXPECT_EQ(l[5], "B 3 3 0.5 0.5 -1 1");
+}
+
+TEST(Exporter, MissingConfigurationOrAnalysisIsNamed) {
+  testing::TempDatabase tmp;
+  stored(tmp);
+  Database db(tmp.path);
+  EXPECT_THROW(loadForExport(db, "r", 99), StoreError);
+  EXPECT_THROW(loadForExport(db, "r", 2, 42), StoreError);
+}
+
+}  // namespace
+}  // namespace arches::store

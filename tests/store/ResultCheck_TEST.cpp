@@ -1,0 +1,68 @@
+// Every inconsistency between an analysis and its configuration is refused with a reason.
+#include <gtest/gtest.h>
+
+#include "StoreFixtures.h"
+#include "arches/store/ResultCheck.h"
+#include "arches/transport/Rejections.h"
+
+namespace arches::store {
+namespace {
+
+std::string reason(const v1::AnalysedResult& r) {
+  v1::Configuration c;
+  try {
+    checkResult(r, c);
+  } catch (const transport::RejectedMessage& e) {
+    return e.category;
+  }
+  return "accepted";
+}
+
+class ResultCheckTest : public ::testing::Test {
+ protected:
+  v1::Configuration config = testing::smallConfiguration("r", 0);
+  v1::AnalysedResult good = testing::smallResult("s", 0, config);
+};
+
+TEST_F(ResultCheckTest, AcceptsAConsistentResult) { EXPECT_EQ(reason(good), "accepted"); }
+
+TEST_F(ResultCheckTest, RefusesBrokenConfigurations) {
+  auto r = good;
+  r.set_configuration("not a configuration");
+  EXPECT_EQ(reason(r), "invalid-configuration");
+  auto bad = config;
+  bad.set_supports(0, 17);
+  r = testing::smallResult("s", 0, bad);
+  EXPECT_EQ(reason(r), "invalid-configuration");
+}
+
+TEST_F(ResultCheckTest, RefusesArraysThatDisagreeWithTheConfiguration) {
+  auto r = good;
+  r.mutable_analysis()->add_sphere_alpha(0);
+  EXPECT_EQ(reason(r), "inconsistent");
+  r = good;
+  r.mutable_analysis()->set_sphere_bridge(0, 5);
+  EXPECT_EQ(reason(r), "inconsistent");
+  r = good;
+  r.mutable_analysis()->mutable_bridges(0)->add_members(77);
+  r.mutable_analysis()->mutable_bridges(0)->set_size(3);
+  EXPECT_EQ(reason(r), "inconsistent");
+  r = good;
+  r.mutable_analysis()->mutable_bridges(1)->set_label(0);
+  EXPECT_EQ(reason(r), "inconsistent");
+  r = good;
+  r.mutable_analysis()->set_run_id("other");
+  EXPECT_EQ(reason(r), "inconsistent");
+  r = good;
+  r.mutable_analysis()->set_n_mobile(4);
+  EXPECT_EQ(reason(r), "inconsistent");
+  r = good;
+  r.mutable_analysis()->mutable_bridges(0)->set_base(0, 99);
+  EXPECT_EQ(reason(r), "inconsistent");
+  r = good;
+  r.clear_stream_id();
+  EXPECT_EQ(reason(r), "inconsistent");
+}
+
+}  // namespace
+}  // namespace arches::store

@@ -1,0 +1,128 @@
+// Schema migrations and the writer: rows land where the docs say, and storing twice is a no-op.
+#include <gtest/gtest.h>
+
+#include "StoreFixtures.h"
+#include "arches/store/Schema.h"
+#include "arches/store/SqliteWriter.h"
+
+namespace arches::store {
+namespace {
+
+using testing::smallConfiguration;
+using testing::smallResult;
+
+std::int64_t count(Database& db, const std::string& sql) {
+  Statement s = db.prepare(sql);
+  EXPECT_TRUE(s.step());
+  return s.columnInt(0);
+}
+
+TEST(Schema, MigratesOnceAndRecordsEveryVersion) {
+  testing::TempDatabase tmp;
+  Database db(tmp.path);
+  EXPECT_EQ(migrate(db), latestSchemaVersion());
+  EXPECT_EQ(migrate(db), latestSchemaVersion());
+  EXPECT_EQ(count(db, "SELECT COUNT(*) FROM schema_migrations"), static_cast<std::int64_t>(migrations().size()));
+  Statement mode = db.prepare("PRAGMA journal_mode");
+  ASSERT_TRUE(mode.step());
+  EXPECT_EQ(mode.columnText(0), "wal");
+  EXPECT_EQ(count(db, "PRAGMA foreign_keys"), 1);
+}
+
+TEST(Schema, RefusesADatabaseFromANewerStore) {
+  testing::TempDatabase tmp;
+  Database db(tmp.path);
+  migrate(db);
+  db.exec("INSERT INTO schema_migrations VALUES (999, 'future', 'now')");
+  EXPECT_THROW(migrate(db), StoreError);
+}
+
+TEST(SqliteWriter, StoresEveryTableAndIgnoresDuplicates) {
+  testing::TempDatabase tmp;
+  Database db(tmp.path);
+  SqliteWriter writer(db);
+  const auto config = smallConfiguration("run-a", 0);
+  const auto result = smallResult("stream-a", 0, config);
+  const StreamRecord stream = writer.ensureStream("stream-a", v1::STREAM_KIND_RUN, result.analysis().request());
+  EXPECT_EQ(writer.store(stream.analysis_id, result, config), SqliteWriter::Outcome::Stored);
+  EXPECT_EQ(writer.store(stream.analysis_id, result, config), SqliteWriter::Outcome::Duplicate);
+  EXPECT_EQ(count(db, "SELECT COUNT(*) FROM configurations"), 1);
+  EXPECT_EQ(count(db, "SELECT COUNT(*) FROM configuration_results"), 1);
+  EXPECT_EQ(count(db, "SELECT COUNT(*) FROM spheres"), 4);
+  EXPECT_EQ(count(db, "SELECT COUNT(*) FROM spheres WHERE fixed = 1 AND support0 IS NULL"), 1);
+  EXPECT_EQ(count(db, "SELECT support1 FROM spheres WHERE sphere_id = 2"), 1);
+  EXPECT_EQ(count(db, "SELECT COUNT(*) FROM bridges"), 2);
+  Statement b = db.prepare("SELECT members, base, theta, sharpness FROM bridges WHERE label = 0");
+  ASSERT_TRUE(b.step());
+  EXPECT_EQ(b.columnText(0), "[0,2]");
+  EXPECT_EQ(b.columnText(1), "[-1]");
+  EXPECT_DOUBLE_EQ(b.columnDouble(2), 0.25);
+  Statement single = db.prepare("SELECT sharpness IS NULL FROM bridges WHERE label = 1");
+  ASSERT_TRUE(single.step());
+  EXPECT_EQ(single.columnInt(0), 1) << "a one-sphere bridge has no sharpness";
+  Statement run = db.prepare("SELECT json_extract(parameters, '$.delta'), generation_kind, amplitude FROM runs");
+  ASSERT_TRUE(run.step());
+  EXPECT_EQ(run.columnText(0), "0.5");
+  EXPECT_EQ(run.columnText(1), "shaken");
+  Statement raw = db.prepare("SELECT raw FROM configurations");
+  ASSERT_TRUE(raw.step());
+  EXPECT_EQ(raw.columnBlob(0), config.SerializeAsString()) << "raw bytes kept for replay";
+}
+
+TEST(SqliteWriter, ASecondAnalysisAddsRowsAndSharesTheConfiguration) {
+  testing::TempDatabase tmp;
+  Database db(tmp.path);
+  SqliteWriter writer(db);
+  const auto config = smallConfiguration("run-a", 3);
+  const auto first = writer.ensureStream("s1", v1::STREAM_KIND_RUN, {});
+  const auto second = writer.ensureStream("s2", v1::STREAM_KIND_REPLAY, {});
+  EXPECT_NE(first.analysis_id, second.analysis_id);
+  writer.store(first.analysis_id, smallResult("s1", 3, config), config);
+  writer.store(second.analysis_id, smallResult("s2", 0, config), config);
+  EXPECT_EQ(count(db, "SELECT COUNT(*) FROM configurations"), 1);
+  EXPECT_EQ(count(db, "SELECT COUNT(*) FROM configuration_results"), 2);
+  EXPECT_EQ(count(db, "SELECT COUNT(*) FROM bridges"), 4);
+  EXPECT_EQ(writer.storedItems(first.analysis_id), (std::vector<std::uint64_t>{3}));
+  EXPECT_EQ(writer.ensureStream("s1", v1::STREAM_KIND_RUN, {}).analysis_id, first.analysis_id);
+}
+
+TEST(SqliteWriter, RefusesDifferentContentsUnderTheSameRunAndSequence) {
+  testing::TempDatabase tmp;
+  Database db(tmp.path);
+  SqliteWriter writer(db);
+  auto config = smallConfiguration("run-a", 0);
+  const auto s = writer.ensureStream("s1", v1::STREAM_KIND_RUN, {});
+  writer.store(s.analysis_id, smallResult("s1", 0, config), config);
+  config.set_positions(0, 0.75);
+  EXPECT_THROW(writer.store(s.analysis_id, smallResult("s1", 1, config), config), StoreError);
+}
+
+TEST(SqliteWriter, StreamBookkeepingSurvivesReopening) {
+  testing::TempDatabase tmp;
+  std::int64_t id;
+  {
+    Database db(tmp.path);
+    SqliteWriter writer(db);
+    id = writer.ensureStream("s1", v1::STREAM_KIND_RUN, {}, "prod", "desc").analysis_id;
+    writer.setExpected(id, 7);
+    writer.markComplete(id);
+  }
+  Database db(tmp.path);
+  SqliteWriter writer(db);
+  const auto record = writer.findStream("s1");
+  ASSERT_TRUE(record);
+  EXPECT_EQ(record->analysis_id, id);
+  EXPECT_EQ(record->expected_items, 7u);
+  EXPECT_TRUE(record->complete);
+  EXPECT_FALSE(writer.findStream("nope"));
+}
+
+TEST(Statement, RejectsTrailingStatements) {
+  testing::TempDatabase tmp;
+  Database db(tmp.path);
+  EXPECT_THROW(db.prepare("SELECT 1; DROP TABLE x"), StoreError);
+  EXPECT_NO_THROW(db.prepare("SELECT 1;  "));
+}
+
+}  // namespace
+}  // namespace arches::store

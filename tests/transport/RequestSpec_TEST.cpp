@@ -1,0 +1,28 @@
+// Descriptor-group lists on the command line.
+#include <gtest/gtest.h>
+
+#include "arches/transport/RequestSpec.h"
+
+namespace arches::transport {
+namespace {
+
+TEST(RequestSpec, AllSetsEveryGroup) {
+  const auto r = parseRequestSpec("all");
+  EXPECT_TRUE(r.sphere_states() && r.bridges() && r.bridge_geometry() && r.tetrahedra() && r.packing_fraction());
+  EXPECT_EQ(describeRequest(r), "states,bridges,geometry,tetrahedra,phi");
+}
+
+TEST(RequestSpec, GeometryImpliesBridges) {
+  const auto r = parseRequestSpec("geometry");
+  EXPECT_TRUE(r.bridges());
+  EXPECT_FALSE(r.sphere_states());
+}
+
+TEST(RequestSpec, UnknownOrEmptyIsAnError) {
+  EXPECT_THROW(parseRequestSpec("states,bogus"), std::invalid_argument);
+  EXPECT_THROW(parseRequestSpec(""), std::invalid_argument);
+  EXPECT_THROW(parseRequestSpec(",,"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace arches::transport
