@@ -101,6 +101,19 @@ class EndToEnd(PipelineTest):
         self.assertGreater(p.query("SELECT COUNT(*) FROM bridges WHERE size >= 2")[0][0], 0,
                            "shaken packings hold bridges of two or more spheres")
         self.assertEqual(p.query("PRAGMA integrity_check"), [("ok",)])
+        # The Python example reads a stored configuration and its bridge table.
+        example = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "python", "read_store.py")
+        shown = subprocess.run(["/usr/bin/python3", example, "--db", p.db, "--run", "e2e-1", "--sequence", "2",
+                                "--bindings", os.path.join(os.environ["ARCHES_BUILD_DIR"], "python")],
+                               capture_output=True, text=True)
+        self.assertEqual(shown.returncode, 0, shown.stderr)
+        self.assertIn("configuration e2e-1#2", shown.stdout)
+        self.assertIn("largest bridges", shown.stdout)
+        # Both export formats for OVITO.
+        for fmt, head in (("lammps", "ITEM: TIMESTEP"), ("xyz", "200")):
+            out = subprocess.run([p.store, "export", "--db", p.db, "--run", "e2e-0", "--sequence", "1",
+                                  "--format", fmt], capture_output=True, text=True, check=True).stdout
+            self.assertTrue(out.startswith(head), out[:80])
 
 
 class Failures(PipelineTest):
