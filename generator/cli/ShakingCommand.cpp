@@ -26,9 +26,10 @@ constexpr int kExitUsage = 2, kExitOutput = 3, kExitFailure = 1;
 struct ShakingCommand {
   CLI::App* app = nullptr;
   ShakingParameters params;
-  std::string base = "rsa", preset, output, csv, checkpoint, delta = "0.2";
+  std::string base = "rsa", preset, output, csv, checkpoint, delta = "0.5";
   CLI::Option* amplitude_option = nullptr;
   CLI::Option* sweeps_option = nullptr;
+  CLI::Option* delta_option = nullptr;
   bool resume = false, fixed_step = false;
   std::uint64_t checkpoint_every = 100;
   double progress_seconds = 10;
@@ -42,7 +43,7 @@ ShakingCommand* addShakingCommand(CLI::App& app) {
   ShakingParameters& p = c.params;
   auto* s = app.add_subcommand("shake", "Mehta–Barker shaking cycles from a sequential deposit");
   c.app = s;
-  s->add_option("--preset", c.preset, "calibrated setting: phi0.560, phi0.580 or phi0.595 (sets amplitude and MC sweeps)")
+  s->add_option("--preset", c.preset, "calibrated setting: phi0.560, phi0.580 or phi0.595 (sets amplitude, MC sweeps and delta)")
       ->check(CLI::IsMember(presetNames()));
   c.amplitude_option = s->add_option("--amplitude,-A", p.amplitude, "shaking amplitude A (overrides the preset)")->capture_default_str();
   s->add_option("--equilibrate", p.equilibrate, "cycles before sampling starts")->capture_default_str();
@@ -69,7 +70,7 @@ ShakingCommand* addShakingCommand(CLI::App& app) {
   s->add_option("--mc-acceptance", p.compression.target_acceptance, "target acceptance of the adapted step")->capture_default_str();
   s->add_option("--mc-step", p.compression.initial_step, "initial trial half-width (σ)")->capture_default_str();
   s->add_flag("--mc-fixed-step", c.fixed_step, "do not adapt the compression step");
-  s->add_option("--delta", c.delta, "drop-and-roll path budget per turn (σ), or inf")->capture_default_str();
+  c.delta_option = s->add_option("--delta", c.delta, "drop-and-roll path budget per turn (σ), or inf")->capture_default_str();
   s->add_option("--drop-max-sweeps", p.settle.max_sweeps, "drop-and-roll sweep cap per cycle")->capture_default_str();
   s->add_option("--bulk-bottom", p.bulk_bottom, "bulk φ slab starts this far above the floor (σ)")->capture_default_str();
   s->add_option("--bulk-top", p.bulk_top, "bulk φ slab ends this far below the top centre (σ)")->capture_default_str();
@@ -98,7 +99,9 @@ int runShakingCommand(ShakingCommand* command) {
     if (!c.preset.empty()) {
       const double amplitude = p.amplitude;
       const int sweeps = p.compression.sweeps;
+      const double delta = p.settle.path_budget;
       applyPreset(c.preset, p);
+      if (c.delta_option->count() > 0) p.settle.path_budget = delta;
       if (c.amplitude_option->count() > 0) p.amplitude = amplitude;
       if (c.sweeps_option->count() > 0) p.compression.sweeps = sweeps;
     }
@@ -120,7 +123,7 @@ int runShakingCommand(ShakingCommand* command) {
       files = std::make_unique<ShakingOutput>(c.output, c.csv);
     }
     spdlog::info("shaking: A={} mc_sweeps={} T={} delta={} equilibrate={} cycles={} sample_every={} preset={}", p.amplitude,
-                 p.compression.sweeps, p.compression.temperature, c.delta, p.equilibrate, p.cycles, p.sample_every,
+                 p.compression.sweeps, p.compression.temperature, p.settle.path_budget, p.equilibrate, p.cycles, p.sample_every,
                  p.preset.empty() ? "none" : p.preset);
 
     using clock = std::chrono::steady_clock;

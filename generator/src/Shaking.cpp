@@ -36,12 +36,15 @@ struct Preset {
   const char* name;
   double amplitude;
   int mc_sweeps;
+  double path_budget;
 };
-// Calibrated at N = 2200 in the 6σ × 6σ box (docs/shaking.md, scripts/calibrate-shaking.sh).
+// Calibrated at N = 2200 in the 6σ × 6σ box, seed 1 (docs/shaking.md, scripts/calibrate-shaking.sh):
+// steady φ = 0.5590, 0.5814, 0.5950 and ⟨Z⟩ = 4.51, 4.56, 4.62. Below A ≈ 0.03 the amplitude
+// barely moves φ, so the denser states take their compaction from longer compressions.
 constexpr Preset kPresets[] = {
-    {"phi0.560", 0.15, 500},
-    {"phi0.580", 0.08, 500},
-    {"phi0.595", 0.045, 500},
+    {"phi0.560", 0.11, 500, 0.5},
+    {"phi0.580", 0.025, 750, 0.5},
+    {"phi0.595", 0.012, 1000, 0.5},
 };
 
 }  // namespace
@@ -71,6 +74,7 @@ void applyPreset(const std::string& name, ShakingParameters& params) {
     if (name != p.name) continue;
     params.amplitude = p.amplitude;
     params.compression.sweeps = p.mc_sweeps;
+    params.settle.path_budget = p.path_budget;
     params.preset = name;
     return;
   }

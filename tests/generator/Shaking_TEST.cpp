@@ -102,7 +102,7 @@ TEST(Shaking, EveryEmittedConfigurationSatisfiesTheInvariants) {
       EXPECT_EQ(c.cycle(), record.cycle);
       EXPECT_EQ(c.sequence(), checked - 1);
       EXPECT_DOUBLE_EQ(c.generation().amplitude(), p.amplitude);
-      EXPECT_EQ(c.generation().parameters().at("drop_path_budget"), "0.20000000000000001");
+      EXPECT_EQ(c.generation().parameters().at("drop_path_budget"), "0.5");
       EXPECT_EQ(c.generation().parameters().at("mc_sweeps"), "60");
       EXPECT_NO_THROW(arches::schema::validate(c));
       const InvariantReport inv = checkInvariants(c, kTolerance);

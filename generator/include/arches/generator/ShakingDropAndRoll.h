@@ -16,8 +16,9 @@
 namespace arches::generator {
 
 struct SettleOptions {
-  // Path budget δ per turn (σ); infinity makes every turn a full sequential settle.
-  double path_budget = 0.2;
+  // Path budget δ per turn (σ); infinity makes every turn a full sequential settle. 0.5 puts
+  // ⟨Z⟩ in the paper's 4.6 ± 0.1 at N = 2200 (0.2 gives 4.48; docs/shaking.md).
+  double path_budget = 0.5;
   // Sweeps before the stage gives up; spheres still unstable then are reported, never hidden.
   int max_sweeps = 5000;
 };
