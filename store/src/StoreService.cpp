@@ -241,6 +241,16 @@ void StoreService::flush() {
   pending_.clear();
 }
 
+// A stream whose end is announced has a producer waiting on its last items: do not make it
+// wait for the batch timer too.
+bool StoreService::awaitedByProducer() const {
+  for (const Pending& p : pending_) {
+    const auto it = streams_.find(p.result.stream_id());
+    if (it != streams_.end() && it->second->expected()) return true;
+  }
+  return false;
+}
+
 void StoreService::checkStreams() {
   const auto now = Clock::now();
   for (auto& [id, t] : streams_) {
@@ -280,7 +290,7 @@ StoreStats StoreService::run() {
     if (items[1].revents & ZMQ_POLLIN) receiveControl();
     const auto now = Clock::now();
     if (pending_.size() >= options_.batch_max_items ||
-        (!pending_.empty() && now - batch_started_ >= options_.batch_max_age))
+        (!pending_.empty() && (now - batch_started_ >= options_.batch_max_age || awaitedByProducer())))
       flush();
     if (now - last_check >= milliseconds(100)) {
       checkStreams();

@@ -66,6 +66,7 @@ class StoreService {
   void handleControl(const std::string& route, const v1::Envelope& envelope);
   void flush();
   void checkStreams();
+  bool awaitedByProducer() const;
   StreamTracker& tracker(const std::string& stream_id, v1::StreamKind kind, const v1::AnalysisRequest& request,
                          const std::string& producer = {}, const std::string& description = {});
   void sendStatus(const std::string& stream_id, StreamTracker& t, const std::vector<std::uint64_t>& resend);

@@ -1,0 +1,2 @@
+add_executable(bench_store StoreThroughput_BENCH.cpp)
+target_link_libraries(bench_store PRIVATE arches_store benchmark::benchmark arches_warnings)
