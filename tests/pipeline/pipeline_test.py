@@ -110,7 +110,8 @@ class EndToEnd(PipelineTest):
         self.assertIn("configuration e2e-1#2", shown.stdout)
         self.assertIn("largest bridges", shown.stdout)
         # Both export formats for OVITO.
-        for fmt, head in (("lammps", "ITEM: TIMESTEP"), ("xyz", "200")):
+        spheres = p.query("SELECT n_mobile + n_base FROM configurations WHERE run_id = 'e2e-0' AND sequence = 1")[0][0]
+        for fmt, head in (("lammps", "ITEM: TIMESTEP"), ("xyz", f"{spheres}\n")):
             out = subprocess.run([p.store, "export", "--db", p.db, "--run", "e2e-0", "--sequence", "1",
                                   "--format", fmt], capture_output=True, text=True, check=True).stdout
             self.assertTrue(out.startswith(head), out[:80])
@@ -136,14 +137,15 @@ class Failures(PipelineTest):
     def test_analyzer_sigkill_mid_run(self):
         p, count = self.p, 120
         items = self.make_items(count, "killed-worker")
-        store = p.start_store("--exit-after-streams", "1")
+        # Small batches, so the doomed worker's first results are visible while it still has
+        # most of the run queued.
+        store = p.start_store("--exit-after-streams", "1", "--batch", "2")
         work = p.endpoint("work")
         feed = p.feed([items], work, "kill-analyzer")   # waits for a worker with every item ready
         doomed = p.start_worker("doomed", work)
-        p.wait_for(lambda: "pulling from" in p.read_log("doomed"), what="the doomed worker to connect")
-        # A moment to take items off the producer (it analyses one in ~15 ms), then frozen so
-        # those in its queues are still there when it dies.
-        time.sleep(0.15)
+        p.wait_for(lambda: p.query("SELECT COUNT(*) FROM configuration_results")[0][0] >= 1,
+                   what="the doomed worker's first stored result")
+        # Frozen first, so the items it has taken off the producer are in its queues when it dies.
         doomed.send_signal(signal.SIGSTOP)
         time.sleep(0.3)
         doomed.send_signal(signal.SIGKILL)
