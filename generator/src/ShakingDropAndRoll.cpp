@@ -59,6 +59,7 @@ SettleReport ShakingDropAndRoll::settle(std::vector<SupportIds>& supports, const
     }
   }
   const auto height = [&](int m) { return packing_.position(m + n_base).z(); };
+  const double moved_threshold = 1e-3 * engine_.options().contact_tolerance * packing_.sigma();
   while (!next_.empty() && report.sweeps < options_.max_sweeps) {
     std::swap(current_, next_);
     next_.clear();
@@ -72,11 +73,17 @@ SettleReport ShakingDropAndRoll::settle(std::vector<SupportIds>& supports, const
     ++report.sweeps;
     for (int m : current_) {
       const int id = m + n_base;
+      const Vec3 before = packing_.position(id);
       const TurnResult turn = engine_.move(id, options_.path_budget);
       ++report.turns;
       report.segments += static_cast<std::size_t>(turn.segments);
       report.path_length += turn.path_length;
-      if (turn.path_length > 0) {
+      // Compare positions, not the path length: a zero-length event or the engine's final snap
+      // onto the supports shifts the centre by up to ~2 tolerances, which would leave a resting
+      // sphere's recorded contact beyond the tolerance (seen at N = 2200). Shifts at rounding
+      // level (re-snapping a sphere already at σ) must not count, or a mutually supported pair
+      // destabilises itself forever; a thousandth of the tolerance separates the two.
+      if ((packing_.position(id) - before).norm() > moved_threshold) {
         // Everything resting on the mover has lost a support.
         auto& resting = dependents_[static_cast<std::size_t>(id)];
         while (!resting.empty()) {

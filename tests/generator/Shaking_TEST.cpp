@@ -27,7 +27,9 @@ using namespace arches::generator;
 
 namespace {
 
-constexpr double kTolerance = 1e-7;  // invariant tolerance, fraction of σ
+// Invariant tolerance (fraction of σ): the generator's own contact tolerance, so a support that
+// drifted out of contact by more than the engine accepts is caught.
+constexpr double kTolerance = 1e-9;
 
 ShakingParameters smallRun(std::uint64_t seed = 3) {
   ShakingParameters p;
