@@ -50,9 +50,10 @@ class Pipeline:
         return proc
 
     def start_store(self, *extra, name="store"):
+        # Short batches and resend delays keep the tests quick; a test may override them.
+        defaults = [] if "--batch-ms" in extra else ["--batch-ms", "50"]
         return self.spawn(name, [self.store, "serve", "--db", self.db, "--results", self.results,
-                                 "--control", self.control, "--batch-ms", "50",
-                                 "--resend-after-ms", "1000", *extra])
+                                 "--control", self.control, "--resend-after-ms", "1000", *defaults, *extra])
 
     def start_worker(self, name, *inputs, extra=()):
         argv = [self.analyzer, "worker", "--results", self.results, "--name", name]
@@ -72,9 +73,11 @@ class Pipeline:
                                  "--control", self.control, "--timeout", "60", *extra])
 
     def generate_shaken(self, path, seed, n=200, cycles=6):
+        # Few, cheap cycles with a capped drop-and-roll: the pipeline needs real bridges, not
+        # converged packings, and the cost must not depend on the generator's convergence.
         subprocess.run([self.generator, "shake", "--n", str(n), "--lx", "4", "--ly", "4",
                         "--cycles", str(cycles), "--sample-every", "1", "--mc-sweeps", "30",
-                        "-A", "0.1", "--seed", str(seed), "-o", path],
+                        "-A", "0.1", "--drop-max-sweeps", "300", "--seed", str(seed), "-o", path],
                        check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=self.dir)
         return path
 

@@ -56,7 +56,7 @@ class EndToEnd(PipelineTest):
             out = os.path.join(p.dir, f"run{i}.pb")
             gens.append((out, p.spawn(f"gen{i}", [
                 p.generator, "shake", "--n", "200", "--lx", "4", "--ly", "4", "--cycles", "8",
-                "--sample-every", "1", "--mc-sweeps", "30", "-A", "0.1", "--seed", str(i + 1),
+                "--sample-every", "1", "--mc-sweeps", "30", "-A", "0.1", "--drop-max-sweeps", "300", "--seed", str(i + 1),
                 "--run-id", f"e2e-{i}", "-o", out, "--stream", work, "--store-control", p.control])))
         for out, proc in gens:
             self.assertEqual(p.wait(proc), 0, p.read_log(proc.log_name))
@@ -226,6 +226,36 @@ class Replay(PipelineTest):
         self.assertNotEqual(p.wait(proc), 0)
         self.assertEqual(p.query("SELECT COUNT(*) FROM runs"), [(1,)])
         p.stop(store)
+
+
+class Shutdown(PipelineTest):
+    def test_sigterm_flushes_what_was_received(self):
+        import zmq
+        from arches.v1 import pipeline_pb2
+        p = self.p
+        # Batches that never fill nor age during the test: only the shutdown can write them.
+        store = p.start_store("--batch", "1000", "--batch-ms", "600000")
+        work = p.endpoint("work")
+        worker = p.start_worker("w1", work)
+        good = read_delimited(p.generate_shaken(os.path.join(p.dir, "s.pb"), seed=9, cycles=5))
+        ctx = zmq.Context()
+        push = ctx.socket(zmq.PUSH)
+        push.bind(work)
+        for k, c in enumerate(good):  # bare work items: no stream end, so no early flush
+            e = pipeline_pb2.Envelope(protocol_version=1)
+            e.work.stream_id = "unended"
+            e.work.item = k
+            e.work.configuration = c.SerializeToString()
+            push.send(e.SerializeToString())
+        time.sleep(2)  # the worker analyses them all and the store receives them
+        self.assertEqual(p.query("SELECT COUNT(*) FROM configuration_results"), [(0,)], "nothing flushed yet")
+        self.assertEqual(p.stop(worker), 0)
+        self.assertEqual(p.stop(store), 0, p.read_log("store"))
+        push.close(linger=0)
+        ctx.term()
+        self.assertIn(f"flushing {len(good)} pending results", p.read_log("store"))
+        self.assertEqual(p.query("SELECT COUNT(*) FROM configuration_results"), [(len(good),)])
+        self.assertIn(f"{len(good)} analysed", p.read_log("w1"))
 
 
 class BadInput(PipelineTest):
