@@ -2,6 +2,10 @@
 # Quick start, command 2: install what is missing, build, and run the whole test suite.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/install-deps.sh
+# ARCHES_SKIP_DOCKER=1 leaves out the containerised pipeline check (e.g. for a quick local loop).
+if [[ ${ARCHES_SKIP_DOCKER:-0} == 1 ]]; then scripts/install-deps.sh; else scripts/install-deps.sh --docker; fi
 scripts/build.sh
 ctest --test-dir "${ARCHES_BUILD_DIR:-build}" --output-on-failure -j "$(nproc)" --timeout 900
+if [[ ${ARCHES_SKIP_DOCKER:-0} != 1 ]]; then
+  docker/ci-check.sh
+fi

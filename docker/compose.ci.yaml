@@ -1,0 +1,7 @@
+# CI-only override: the image build runs apt-get, which needs the host's network here (the
+# compose bridge network cannot reach Debian's archive from these machines).
+version: "3.8"
+services:
+  store:
+    build:
+      network: host
