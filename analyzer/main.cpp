@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   log->set_level(spdlog::level::warn);
 
   CLI::App app{"arches-analyzer: bridges (arches) and structural descriptors of hard-sphere packings"};
+  app.set_config("--config", "", "read options from a TOML/INI file ([subcommand] sections), e.g. endpoints");
   app.require_subcommand(1);
   bool verbose = false;
   app.add_flag("-v,--verbose", verbose, "Log progress to standard error");

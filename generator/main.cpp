@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
 
   CLI::App app{"arches-generator: hard-sphere deposits by exact drop and roll"};
+  app.set_config("--config", "", "read options from a TOML/INI file ([subcommand] sections), e.g. endpoints");
   app.require_subcommand(1);
   auto* sequential = app.add_subcommand("sequential", "sequential deposit: spheres dropped one at a time");
 

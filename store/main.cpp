@@ -143,6 +143,7 @@ int exportConfiguration(const ExportArgs& args) {
 
 int main(int argc, char** argv) {
   CLI::App app{"arches-store: SQLite store, replay and export for the arches pipeline"};
+  app.set_config("--config", "", "read options from a TOML/INI file ([subcommand] sections), e.g. endpoints");
   app.set_version_flag("--version", std::string(ARCHES_VERSION));
   app.require_subcommand(1);
 
