@@ -26,8 +26,10 @@ void printSummary(std::ostream& out, Database& db, const std::optional<std::stri
     ++rows;
     out << "run " << runs.columnText(0) << ", analysis " << runs.columnInt(1) << " (" << runs.columnText(2) << "): "
         << runs.columnInt(3) << " configurations";
+    // expected_items belongs to the analysis, which may span several runs (a feed or a replay).
     if (!runs.columnIsNull(4))
-      out << " of " << runs.columnInt(4) << (runs.columnInt(5) ? ", complete" : ", INCOMPLETE");
+      out << " (the analysis expects " << runs.columnInt(4) << " in all, "
+          << (runs.columnInt(5) ? "complete)" : "INCOMPLETE)");
     out << "\n";
     auto num = [&](int c, int precision) {
       std::ostringstream s;
