@@ -104,7 +104,7 @@ if ! wait "$store_pid"; then
   tail -n 20 "$logs/store.log" >&2
   exit 1
 fi
-elapsed=$(echo "$(date +%s.%N) - $started" | bc)
+elapsed=$(awk -v a="$started" -v b="$(date +%s.%N)" 'BEGIN {printf "%.1f", b - a}')
 for pid in "${pids[@]}"; do kill -TERM "$pid" 2>/dev/null || true; done
 wait 2>/dev/null || true
 pids=()

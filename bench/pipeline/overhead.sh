@@ -21,13 +21,14 @@ dir=$(mktemp -d /tmp/arches-overhead.XXXXXX)
 pids=()
 trap 'for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; rm -rf "$dir"' EXIT
 now() { date +%s.%N; }
+since() { awk -v a="$1" -v b="$(now)" 'BEGIN {printf "%.3f", b - a}'; }
 
 alone=()
 piped_gen=()
 for ((r = 1; r <= repeat; ++r)); do
   t0=$(now)
   "$gen" shake "${run_args[@]}" -o "$dir/alone.pb" >"$dir/alone.log" 2>&1
-  alone+=("$(echo "$(now) - $t0" | bc)")
+  alone+=("$(since "$t0")")
 
   rm -f "$dir"/p.db*
   "$sto" serve --db "$dir/p.db" --results "ipc://$dir/res" --control "ipc://$dir/ctl" --exit-after-streams 1 \
@@ -42,7 +43,7 @@ for ((r = 1; r <= repeat; ++r)); do
   "$gen" shake "${run_args[@]}" -o "$dir/piped.pb" --stream "ipc://$dir/work" --store-control "ipc://$dir/ctl" \
     >"$dir/piped.log" 2>&1
   # The generator exits only once the store has confirmed every configuration stored.
-  piped_gen+=("$(echo "$(now) - $t0" | bc)")
+  piped_gen+=("$(since "$t0")")
   wait "$store"
   for p in "${pids[@]:1}"; do kill -TERM "$p"; done
   wait 2>/dev/null || true
@@ -55,4 +56,4 @@ a=$(mean "${alone[@]}"); g=$(mean "${piped_gen[@]}")
 configs=$(sqlite3 "$dir/p.db" "SELECT COUNT(*) FROM configuration_results" 2>/dev/null || echo "?")
 echo "generator alone:        ${alone[*]}  (mean $a s)"
 echo "generator with --stream, until the store confirmed all $configs configurations: ${piped_gen[*]}  (mean $g s)"
-echo "pipeline overhead: $(echo "scale=2; 100 * ($g - $a) / $a" | bc) %"
+echo "pipeline overhead: $(awk -v a="$a" -v g="$g" 'BEGIN {printf "%.2f", 100 * (g - a) / a}') %"
