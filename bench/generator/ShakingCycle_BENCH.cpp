@@ -1,6 +1,6 @@
 // Cost of one shaking cycle against N at fixed height (box widened as √N), split by stage, and
 // peak memory. One size per process so the peak RSS belongs to that size:
-//   bench_shaking --benchmark_filter='ShakingCycle/2200$'
+//   bench_shaking --benchmark_filter='ShakingCycle/2200/'
 // Two cycles run untimed first, so the timed ones start from a shaken (not sequential) packing.
 #include <cmath>
 #include <sys/resource.h>
