@@ -38,6 +38,9 @@ std::string jsonArray(const Range& values) {
 
 std::int64_t i64(std::uint64_t v) { return static_cast<std::int64_t>(v); }
 
+constexpr int kSphereBlock = 32;    // rows per multi-row INSERT (13 x 32 parameters, far below the limit)
+constexpr int kSphereColumns = 13;
+
 }  // namespace
 
 std::string utcNow() {
@@ -86,6 +89,13 @@ SqliteWriter::SqliteWriter(Database& db) : db_(db) {
   insert_sphere_ = db_.prepare(
       "INSERT INTO spheres(analysis_id, config_id, sphere_id, x, y, z, fixed, support0, support1, support2, "
       "alpha, bridge, tetra_volume) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13)");
+  {
+    std::string sql =
+        "INSERT INTO spheres(analysis_id, config_id, sphere_id, x, y, z, fixed, support0, support1, support2, "
+        "alpha, bridge, tetra_volume) VALUES ";
+    for (int r = 0; r < kSphereBlock; ++r) sql += r ? ",(?,?,?,?,?,?,?,?,?,?,?,?,?)" : "(?,?,?,?,?,?,?,?,?,?,?,?,?)";
+    insert_sphere_block_ = db_.prepare(sql);
+  }
   insert_bridge_ = db_.prepare(
       "INSERT INTO bridges(analysis_id, config_id, label, size, base_count, members, base, com_x, com_y, com_z, "
       "axis_x, axis_y, axis_z, theta, inertia, sharpness, string_like, wraps, axis_defined, mutual_pairs, "
@@ -214,20 +224,31 @@ SqliteWriter::Outcome SqliteWriter::store(std::int64_t analysis_id, const v1::An
   r.bind(17, result.worker()).bind(18, a.compute_seconds()).bind(19, utcNow());
   r.run();
 
-  for (std::int64_t i = 0; i < n + nb; ++i) {
-    Statement& s = insert_sphere_;
+  // Spheres go kSphereBlock rows per statement: one step per block instead of per row is most
+  // of what it costs to write them; the remainder uses the one-row statement.
+  auto bindSphere = [&](Statement& s, int first, std::int64_t i) {
     const bool fixed = i >= n;
     const auto& pos = fixed ? config.base_positions() : config.positions();
     const int k = static_cast<int>(fixed ? i - n : i);
-    s.bind(1, analysis_id).bind(2, config_id).bind(3, i).bind(4, pos[3 * k]).bind(5, pos[3 * k + 1]);
-    s.bind(6, pos[3 * k + 2]).bind(7, static_cast<std::int64_t>(fixed));
+    s.bind(first, analysis_id).bind(first + 1, config_id).bind(first + 2, i).bind(first + 3, pos[3 * k]);
+    s.bind(first + 4, pos[3 * k + 1]).bind(first + 5, pos[3 * k + 2]).bind(first + 6, static_cast<std::int64_t>(fixed));
     if (!fixed) {
-      for (int j = 0; j < 3; ++j) s.bind(8 + j, static_cast<std::int64_t>(config.supports(3 * k + j)));
-      if (a.sphere_alpha_size() == n && a.sphere_alpha(k) >= 0) s.bind(11, static_cast<std::int64_t>(a.sphere_alpha(k)));
-      if (a.sphere_bridge_size() == n) s.bind(12, static_cast<std::int64_t>(a.sphere_bridge(k)));
-      if (a.tetrahedron_volume_size() == n) s.bind(13, a.tetrahedron_volume(k));
+      for (int j = 0; j < 3; ++j) s.bind(first + 7 + j, static_cast<std::int64_t>(config.supports(3 * k + j)));
+      if (a.sphere_alpha_size() == n && a.sphere_alpha(k) >= 0)
+        s.bind(first + 10, static_cast<std::int64_t>(a.sphere_alpha(k)));
+      if (a.sphere_bridge_size() == n) s.bind(first + 11, static_cast<std::int64_t>(a.sphere_bridge(k)));
+      if (a.tetrahedron_volume_size() == n) s.bind(first + 12, a.tetrahedron_volume(k));
     }
-    s.run();
+  };
+  std::int64_t i = 0;
+  for (; i + kSphereBlock <= n + nb; i += kSphereBlock) {
+    for (int row = 0; row < kSphereBlock; ++row)
+      bindSphere(insert_sphere_block_, 1 + kSphereColumns * row, i + row);
+    insert_sphere_block_.run();
+  }
+  for (; i < n + nb; ++i) {
+    bindSphere(insert_sphere_, 1, i);
+    insert_sphere_.run();
   }
   counts_.spheres += static_cast<std::uint64_t>(n + nb);
 

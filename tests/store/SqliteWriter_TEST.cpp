@@ -126,3 +126,59 @@ TEST(Statement, RejectsTrailingStatements) {
 
 }  // namespace
 }  // namespace arches::store
+
+namespace arches::store {
+namespace {
+
+// Enough spheres for full multi-row blocks and a remainder: every row must match its sphere.
+TEST(SqliteWriter, SphereRowsMatchTheConfigurationAcrossBlocks) {
+  testing::TempDatabase tmp;
+  Database db(tmp.path);
+  SqliteWriter writer(db);
+  v1::Configuration c = testing::smallConfiguration("many", 0);
+  c.clear_positions();
+  c.clear_supports();
+  c.clear_contacts();
+  const int n = 75;  // two blocks of 32 and 11 more, plus the base sphere
+  for (int i = 0; i < n; ++i) {
+    c.add_positions(0.5 + (i % 4));
+    c.add_positions(0.5 + (i / 4) % 4);
+    c.add_positions(0.5 + i / 16);
+    for (int k = 0; k < 3; ++k) c.add_supports(-1);
+  }
+  v1::AnalysedResult r = testing::smallResult("s", 0, c);
+  v1::Analysis& a = *r.mutable_analysis();
+  a.set_n_mobile(n);
+  a.clear_sphere_alpha();
+  a.clear_sphere_bridge();
+  a.clear_bridges();
+  a.set_n_bridges(0);
+  for (int i = 0; i < n; ++i) {
+    a.add_sphere_alpha(i % 4);
+    a.add_tetrahedron_volume(0.001 * i);
+  }
+  writer.store(writer.ensureStream("s", v1::STREAM_KIND_RUN, {}).analysis_id, r, c);
+  Statement rows = db.prepare("SELECT sphere_id, x, y, z, fixed, support0, alpha, tetra_volume FROM spheres ORDER BY sphere_id");
+  int seen = 0;
+  while (rows.step()) {
+    const int i = static_cast<int>(rows.columnInt(0));
+    ASSERT_EQ(i, seen);
+    if (i < n) {
+      EXPECT_DOUBLE_EQ(rows.columnDouble(1), c.positions(3 * i));
+      EXPECT_DOUBLE_EQ(rows.columnDouble(2), c.positions(3 * i + 1));
+      EXPECT_DOUBLE_EQ(rows.columnDouble(3), c.positions(3 * i + 2));
+      EXPECT_EQ(rows.columnInt(4), 0);
+      EXPECT_EQ(rows.columnInt(5), -1);
+      EXPECT_EQ(rows.columnInt(6), i % 4);
+      EXPECT_DOUBLE_EQ(rows.columnDouble(7), 0.001 * i);
+    } else {
+      EXPECT_EQ(rows.columnInt(4), 1);
+      EXPECT_TRUE(rows.columnIsNull(5));
+    }
+    ++seen;
+  }
+  EXPECT_EQ(seen, n + 1);
+}
+
+}  // namespace
+}  // namespace arches::store
