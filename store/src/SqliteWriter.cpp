@@ -40,6 +40,8 @@ std::int64_t i64(std::uint64_t v) { return static_cast<std::int64_t>(v); }
 
 constexpr int kSphereBlock = 32;    // rows per multi-row INSERT (13 x 32 parameters, far below the limit)
 constexpr int kSphereColumns = 13;
+constexpr int kBridgeBlock = 32;
+constexpr int kBridgeColumns = 21;
 
 }  // namespace
 
@@ -95,6 +97,13 @@ SqliteWriter::SqliteWriter(Database& db) : db_(db) {
         "alpha, bridge, tetra_volume) VALUES ";
     for (int r = 0; r < kSphereBlock; ++r) sql += r ? ",(?,?,?,?,?,?,?,?,?,?,?,?,?)" : "(?,?,?,?,?,?,?,?,?,?,?,?,?)";
     insert_sphere_block_ = db_.prepare(sql);
+    sql =
+        "INSERT INTO bridges(analysis_id, config_id, label, size, base_count, members, base, com_x, com_y, com_z, "
+        "axis_x, axis_y, axis_z, theta, inertia, sharpness, string_like, wraps, axis_defined, mutual_pairs, "
+        "unstabilised) VALUES ";
+    const std::string row = "(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)";
+    for (int r = 0; r < kBridgeBlock; ++r) sql += (r ? "," : "") + row;
+    insert_bridge_block_ = db_.prepare(sql);
   }
   insert_bridge_ = db_.prepare(
       "INSERT INTO bridges(analysis_id, config_id, label, size, base_count, members, base, com_x, com_y, com_z, "
@@ -253,23 +262,34 @@ SqliteWriter::Outcome SqliteWriter::store(std::int64_t analysis_id, const v1::An
   counts_.spheres += static_cast<std::uint64_t>(n + nb);
 
   const bool geometry = a.request().bridge_geometry();
-  for (const v1::Bridge& b : a.bridges()) {
-    Statement& s = insert_bridge_;
-    s.bind(1, analysis_id).bind(2, config_id).bind(3, static_cast<std::int64_t>(b.label()));
-    s.bind(4, static_cast<std::int64_t>(b.size())).bind(5, static_cast<std::int64_t>(b.n_base()));
-    s.bind(6, jsonArray(b.members())).bind(7, jsonArray(b.base()));
+  // Text parameters are bound with SQLITE_TRANSIENT (copied), so the JSON strings may go.
+  auto bindBridge = [&](Statement& s, int f, const v1::Bridge& b) {
+    s.bind(f, analysis_id).bind(f + 1, config_id).bind(f + 2, static_cast<std::int64_t>(b.label()));
+    s.bind(f + 3, static_cast<std::int64_t>(b.size())).bind(f + 4, static_cast<std::int64_t>(b.n_base()));
+    s.bind(f + 5, jsonArray(b.members())).bind(f + 6, jsonArray(b.base()));
     if (geometry) {
-      s.bind(8, b.com_x()).bind(9, b.com_y()).bind(10, b.com_z());
+      s.bind(f + 7, b.com_x()).bind(f + 8, b.com_y()).bind(f + 9, b.com_z());
       if (b.axis_defined()) {
-        s.bind(11, b.axis_x()).bind(12, b.axis_y()).bind(13, b.axis_z()).bind(14, b.theta());
-        s.bind(15, b.inertia());
-        if (b.size() > 1) s.bind(16, b.sharpness());
+        s.bind(f + 10, b.axis_x()).bind(f + 11, b.axis_y()).bind(f + 12, b.axis_z()).bind(f + 13, b.theta());
+        s.bind(f + 14, b.inertia());
+        if (b.size() > 1) s.bind(f + 15, b.sharpness());
       }
     }
-    s.bind(17, static_cast<std::int64_t>(b.string_like())).bind(18, static_cast<std::int64_t>(b.wraps()));
-    s.bind(19, static_cast<std::int64_t>(b.axis_defined())).bind(20, static_cast<std::int64_t>(b.mutual_pairs()));
-    s.bind(21, static_cast<std::int64_t>(b.unstabilised()));
-    s.run();
+    s.bind(f + 16, static_cast<std::int64_t>(b.string_like())).bind(f + 17, static_cast<std::int64_t>(b.wraps()));
+    s.bind(f + 18, static_cast<std::int64_t>(b.axis_defined()));
+    s.bind(f + 19, static_cast<std::int64_t>(b.mutual_pairs()));
+    s.bind(f + 20, static_cast<std::int64_t>(b.unstabilised()));
+  };
+  const int n_bridges = a.bridges_size();
+  int j = 0;
+  for (; j + kBridgeBlock <= n_bridges; j += kBridgeBlock) {
+    for (int row = 0; row < kBridgeBlock; ++row)
+      bindBridge(insert_bridge_block_, 1 + kBridgeColumns * row, a.bridges(j + row));
+    insert_bridge_block_.run();
+  }
+  for (; j < n_bridges; ++j) {
+    bindBridge(insert_bridge_, 1, a.bridges(j));
+    insert_bridge_.run();
   }
   counts_.bridges += static_cast<std::uint64_t>(a.bridges_size());
   ++counts_.configurations;

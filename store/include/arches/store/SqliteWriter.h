@@ -56,7 +56,7 @@ class SqliteWriter {
   Database& db_;
   Statement find_stream_, insert_stream_, describe_stream_, set_version_, set_expected_, mark_complete_,
       stored_items_, insert_run_, find_config_, insert_config_, result_exists_, insert_result_, insert_sphere_,
-      insert_sphere_block_,
+      insert_sphere_block_, insert_bridge_block_,
       insert_bridge_;
   StoreCounts counts_;
 };
