@@ -23,24 +23,54 @@ MonteCarlo::MonteCarlo(Packing& packing, CellList& cells)
     : packing_(packing), cells_(cells), sigma_(packing.sigma()), sigma2_(packing.sigma() * packing.sigma()) {}
 
 bool MonteCarlo::overlaps(int self, const Vec3& p) const {
+  bool hit = false;
+  cells_.forEachNear(p, sigma_, [&](int id) {
+    if (hit || id == self) return;
+    hit = packing_.minimumImage(packing_.position(id) - p).squaredNorm() < sigma2_;
+  });
+  return hit;
+}
+
+void MonteCarlo::buildNeighbours(double step) {
+  const std::size_t n_base = packing_.baseCount(), n_mobile = packing_.mobileCount();
+  // A skin of a few steps keeps rebuilds to every few tens of sweeps at the adapted steps.
+  skin_ = 0.3 * sigma_ + 4 * std::sqrt(3.0) * step * sigma_;
+  const double reach = sigma_ + skin_, reach2 = reach * reach;
+  first_.assign(n_mobile + 1, 0);
+  ids_.clear();
+  reference_.resize(n_mobile);
+  for (std::size_t m = 0; m < n_mobile; ++m) {
+    const int id = static_cast<int>(n_base + m);
+    const Vec3& p = packing_.position(id);
+    reference_[m] = p;
+    first_[m] = ids_.size();
+    cells_.forEachNear(p, reach, [&](int j) {
+      if (j != id && packing_.minimumImage(packing_.position(j) - p).squaredNorm() <= reach2) ids_.push_back(j);
+    });
+  }
+  first_[n_mobile] = ids_.size();
+  max_displacement_ = 0;
+  built_ = true;
+}
+
+bool MonteCarlo::overlapsNeighbour(int mobile, const Vec3& p) const {
   // Stored positions are wrapped into the box and p is within a step of one, so every
   // separation lies within (−1.5 L, 1.5 L): one conditional shift gives the minimum image, which
   // is the hot path of the whole cycle (a division and nearbyint per neighbour otherwise).
   const double lx = packing_.box().lx, ly = packing_.box().ly;
   const double hx = lx / 2, hy = ly / 2;
-  bool hit = false;
-  cells_.forEachNear(p, sigma_, [&](int id) {
-    if (hit || id == self) return;
-    const Vec3& q = packing_.position(id);
+  const auto m = static_cast<std::size_t>(mobile);
+  for (std::size_t k = first_[m]; k < first_[m + 1]; ++k) {
+    const Vec3& q = packing_.position(ids_[k]);
     double dx = q.x() - p.x(), dy = q.y() - p.y();
     const double dz = q.z() - p.z();
     if (dx > hx) dx -= lx;
     else if (dx < -hx) dx += lx;
     if (dy > hy) dy -= ly;
     else if (dy < -hy) dy += ly;
-    hit = dx * dx + dy * dy + dz * dz < sigma2_;
-  });
-  return hit;
+    if (dx * dx + dy * dy + dz * dz < sigma2_) return true;
+  }
+  return false;
 }
 
 SweepCount MonteCarlo::sweep(Random& random, double step, double temperature) {
@@ -51,7 +81,10 @@ SweepCount MonteCarlo::sweep(Random& random, double step, double temperature) {
   const double floor_z = sigma_ / 2;
   const double width = 2 * step * sigma_;
   const bool thermal = std::isfinite(temperature);
+  const double reach = std::sqrt(3.0) * step * sigma_;  // farthest a trial can land
+  const Box& box = packing_.box();
   for (std::size_t trial = 0; trial < n_mobile; ++trial) {
+    if (!built_ || 2 * max_displacement_ + reach >= skin_) buildNeighbours(step);
     // 53-bit uniform × n keeps the choice unbiased to far below anything measurable.
     const int id = static_cast<int>(first + std::floor(random.uniform() * static_cast<double>(n_mobile)));
     const Vec3& old = packing_.position(id);
@@ -62,10 +95,16 @@ SweepCount MonteCarlo::sweep(Random& random, double step, double temperature) {
     // The Metropolis test is cheaper than the overlap test, so it goes first; it draws a
     // number only for uphill moves, which keeps the stream a function of the state alone.
     if (thermal && d.z() > 0 && !(random.uniform() < std::exp(-d.z() / (temperature * sigma_)))) continue;
-    if (overlaps(id, p)) continue;
+    const int mobile = id - static_cast<int>(first);
+    if (overlapsNeighbour(mobile, p)) continue;
     packing_.setPosition(id, p);
     cells_.move(id, packing_.position(id));
     ++count.accepted;
+    Vec3 moved = packing_.position(id) - reference_[static_cast<std::size_t>(mobile)];
+    // Wrapping can put the stored position a box length away from the reference.
+    moved.x() -= box.lx * std::nearbyint(moved.x() / box.lx);
+    moved.y() -= box.ly * std::nearbyint(moved.y() / box.ly);
+    max_displacement_ = std::max(max_displacement_, moved.norm());
   }
   return count;
 }

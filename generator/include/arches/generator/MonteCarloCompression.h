@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <vector>
 
 #include "arches/generator/CellList.h"
 #include "arches/generator/Packing.h"
@@ -53,14 +54,28 @@ class MonteCarlo {
   // the measured to the target acceptance (clamped, so one bad sweep cannot collapse it).
   CompressionReport compress(Random& random, const MonteCarloOptions& options, double step);
 
-  // True if a sphere centred at p would overlap any sphere other than `self` (distance < σ).
+  // True if a sphere centred at p would overlap any sphere other than `self` (distance < σ),
+  // from the cell list (independent of the neighbour lists below; tests use it as the check).
   bool overlaps(int self, const Vec3& p) const;
 
  private:
+  // Verlet lists: every sphere within σ + skin of each mobile sphere when the lists were built.
+  // A trial at most √3·step from a sphere that moved at most d_i since then can only meet
+  // spheres that moved at most d_j, so the lists stay complete while 2·max d + √3·step < skin;
+  // the overlap test then gives exactly the cell-list answer, so results do not depend on them.
+  void buildNeighbours(double step);
+  bool overlapsNeighbour(int mobile, const Vec3& p) const;
+
   Packing& packing_;
   CellList& cells_;
   double sigma_;
   double sigma2_;
+  std::vector<std::size_t> first_;   // neighbours of mobile m: ids_[first_[m] .. first_[m + 1])
+  std::vector<int> ids_;
+  std::vector<Vec3> reference_;      // mobile positions when the lists were built
+  double skin_ = 0;
+  double max_displacement_ = 0;      // largest displacement of a mobile sphere since the build
+  bool built_ = false;
 };
 
 inline constexpr double kInfiniteTemperature = std::numeric_limits<double>::infinity();
