@@ -232,7 +232,7 @@ TurnResult DropAndRoll::move(int id, double budget) {
         if (std::find(supports.begin(), supports.end(), c.id) != supports.end()) resting.push_back(c);
       if (supports[0] == kFloor) resting.resize(1);
       const Vec3 snapped = snap(p, resting);
-      if ((snapped - p).norm() <= 2 * tolerance_) p = packing_.wrap(snapped);  // 2×: rounding of the gap itself
+      if (options_.snap_resting_supports && (snapped - p).norm() <= 2 * tolerance_) p = packing_.wrap(snapped);  // 2×: rounding of the gap itself
       break;
     }
     if (!(remaining > 0)) {

@@ -101,6 +101,7 @@ std::map<std::string, std::string> describe(const ShakingParameters& p) {
   m["drop_path_budget"] = text(p.settle.path_budget);
   m["drop_max_sweeps"] = std::to_string(p.settle.max_sweeps);
   m["drop_order"] = "bottom-up by height, ties by id";
+  m["drop_snap_resting_supports"] = "false";
   m["equilibrate"] = std::to_string(p.equilibrate);
   m["cycles"] = std::to_string(p.cycles);
   m["sample_every"] = std::to_string(p.sample_every);
@@ -230,7 +231,11 @@ CycleRecord ShakingRun::runCycle(CycleTiming* timing, const TurnObserver& observ
 
   // 3. Drop and roll: every sphere moved in stages 1–2, so every sphere starts unstable.
   for (auto& t : supports_) t = {kUnstable, kUnstable, kUnstable};
-  DropAndRoll engine(packing_, cells_, params_.initial.drop, cycleSeed(seed, kNudgeStream, c));
+  DropAndRollOptions drop = params_.initial.drop;
+  // Snapping a stable sphere onto its supports can press it into spheres resting on them
+  // (docs/shaking.md, "Invariants"); events already snap every new contact exactly.
+  drop.snap_resting_supports = false;
+  DropAndRoll engine(packing_, cells_, drop, cycleSeed(seed, kNudgeStream, c));
   ShakingDropAndRoll settle(packing_, engine, params_.settle);
   const SettleReport settled = settle.settle(supports_, observer);
   unstable_ = settled.unstable;

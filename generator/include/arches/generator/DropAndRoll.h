@@ -26,6 +26,10 @@ struct DropAndRollOptions {
   double contact_tolerance = 1e-9;
   // Analytic segments allowed in one turn before the sphere is declared stuck.
   int max_segments = 10000;
+  // Snap a sphere that ends its turn stable onto its supports (a correction of at most two
+  // tolerances). The shaking stage turns it off: there a resting sphere's support can carry
+  // other spheres, and the shift pressed them into it by up to 2.4e-9σ (docs/shaking.md).
+  bool snap_resting_supports = true;
 };
 
 // A sphere or the floor touching the mover: `position` is the minimum image of the other
