@@ -32,19 +32,14 @@ target_compile_options(arches_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshad
 set(ARCHES_VERSION_STRING "${PROJECT_VERSION}")
 
 add_subdirectory(proto)
-foreach(component transport analyzer generator store)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
-    add_subdirectory(${component})
-  endif()
-endforeach()
+add_subdirectory(transport)
+add_subdirectory(analyzer)
+add_subdirectory(generator)
+add_subdirectory(store)
 
 # The three executables are what the Docker image and `cmake --install` ship.
 include(GNUInstallDirs)
-foreach(executable arches-generator arches-analyzer arches-store)
-  if(TARGET ${executable})
-    install(TARGETS ${executable} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-  endif()
-endforeach()
+install(TARGETS arches-generator arches-analyzer arches-store RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ${CMAKE_BINARY_DIR}/python/ DESTINATION ${CMAKE_INSTALL_DATADIR}/arches/python)
 
 if(ARCHES_BUILD_TESTS)

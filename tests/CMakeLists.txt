@@ -7,7 +7,5 @@ function(arches_add_test name)
 endfunction()
 
 foreach(suite schema analyzer generator transport store pipeline figures)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)
-    add_subdirectory(${suite})
-  endif()
+  add_subdirectory(${suite})
 endforeach()
