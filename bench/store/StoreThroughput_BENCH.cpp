@@ -95,11 +95,11 @@ void BM_StoreBatch(benchmark::State& state) {
   for (int k = 0; k < 16; ++k) samples.push_back(makeSample(n, 0, rng));
   const std::string path = (std::filesystem::temp_directory_path() /
                             ("arches-bench-store-" + std::to_string(::getpid()) + ".db")).string();
+  const bool savepoints = state.range(2) != 0;
   std::uint64_t bridges = 0, spheres = 0, sequence = 0;
   {
     for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path + suffix);
     store::Database db(path);
-    if (state.range(2) == 0) db.exec("PRAGMA foreign_keys=OFF");  // to measure what the checks cost
     store::SqliteWriter writer(db);
     const auto stream = writer.ensureStream("bench", v1::STREAM_KIND_RUN, {});
     for (auto _ : state) {
@@ -110,13 +110,21 @@ void BM_StoreBatch(benchmark::State& state) {
         s.result.set_item(sequence);
         s.result.mutable_analysis()->set_sequence(sequence);
         s.result.set_configuration(s.config.SerializeAsString());
+        // As StoreService::flush does: each item in its own savepoint inside the batch.
+        if (savepoints) db.exec("SAVEPOINT item");
         writer.store(stream.analysis_id, s.result, s.config);
+        if (savepoints) db.exec("RELEASE item");
         bridges += static_cast<std::uint64_t>(s.result.analysis().bridges_size());
         spheres += static_cast<std::uint64_t>(n + 60);
         ++sequence;
       }
       tx.commit();
     }
+    // The writer's connection does not check foreign keys row by row (its references hold by
+    // construction): verify here that every declared key of what it wrote resolves.
+    store::Statement orphans = db.prepare("PRAGMA foreign_key_check");
+    if (orphans.step())
+      state.SkipWithError(("foreign_key_check: a row of " + orphans.columnText(0) + " has no parent").c_str());
   }
   for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path + suffix);
   state.counters["bridge_rows/s"] = benchmark::Counter(static_cast<double>(bridges), benchmark::Counter::kIsRate);
@@ -125,8 +133,8 @@ void BM_StoreBatch(benchmark::State& state) {
   state.counters["configs/s"] = benchmark::Counter(static_cast<double>(sequence), benchmark::Counter::kIsRate);
   state.counters["bridges/config"] = static_cast<double>(bridges) / static_cast<double>(std::max<std::uint64_t>(sequence, 1));
 }
-// N = 2200 (the paper) and 20000; 16 configurations per transaction as the store's default is 64.
-// Third argument: foreign-key checks on (1, as the store runs) or off (0, for comparison).
+// N = 2200 (the paper) and 20000; 16 or 64 configurations per transaction (the store's default batch is 64).
+// Third argument: a savepoint per item as the store service takes (1) or none (0, the writer alone).
 BENCHMARK(BM_StoreBatch)->Args({2200, 16, 1})->Args({2200, 64, 1})->Args({20000, 4, 1})->Args({2200, 64, 0})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace

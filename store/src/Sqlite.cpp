@@ -111,6 +111,10 @@ Statement& Statement::bind(int index, std::string_view text) {
   check(sqlite3_bind_text64(stmt_, index, text.data(), text.size(), SQLITE_TRANSIENT, SQLITE_UTF8), "bind");
   return *this;
 }
+Statement& Statement::bindStatic(int index, std::string_view text) {
+  check(sqlite3_bind_text64(stmt_, index, text.data(), text.size(), SQLITE_STATIC, SQLITE_UTF8), "bind");
+  return *this;
+}
 Statement& Statement::bindBlob(int index, const void* data, std::size_t size) {
   check(sqlite3_bind_blob64(stmt_, index, data, size, SQLITE_TRANSIENT), "bind");
   return *this;
@@ -134,6 +138,14 @@ void Statement::run() {
   }
   reset();
 }
+
+void Statement::runKeepingBindings() {
+  while (step()) {
+  }
+  rewind();
+}
+
+void Statement::rewind() { sqlite3_reset(stmt_); }
 
 void Statement::reset() {
   sqlite3_reset(stmt_);

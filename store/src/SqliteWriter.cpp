@@ -1,6 +1,7 @@
 // Row writers for runs, configurations, analyses, results, spheres and bridges.
 #include "arches/store/SqliteWriter.h"
 
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -36,6 +37,21 @@ std::string jsonArray(const Range& values) {
   return out + "]";
 }
 
+// Formats values as a JSON array of integers into `out`, reusing its capacity; returns a view of it.
+template <class Range>
+std::string_view writeJsonArray(const Range& values, std::string& out) {
+  out.clear();
+  out.push_back('[');
+  char digits[24];
+  for (const auto v : values) {
+    if (out.size() > 1) out.push_back(',');
+    // 24 characters hold any 64-bit integer, so to_chars cannot fail here.
+    out.append(digits, std::to_chars(digits, digits + sizeof digits, v).ptr);
+  }
+  out.push_back(']');
+  return out;
+}
+
 std::int64_t i64(std::uint64_t v) { return static_cast<std::int64_t>(v); }
 
 constexpr int kSphereBlock = 32;    // rows per multi-row INSERT (13 x 32 parameters, far below the limit)
@@ -58,8 +74,17 @@ std::string utcNow() {
   return out;
 }
 
-SqliteWriter::SqliteWriter(Database& db) : db_(db) {
+SqliteWriter::SqliteWriter(Database& db) : db_(db), json_buffers_(2 * kBridgeBlock) {
   migrate(db_);
+  // Every reference this writer inserts holds by construction: a sphere or bridge row carries
+  // the (analysis_id, config_id) of the configuration_results row store() inserted just before
+  // it in the same savepoint, that row the config_id configurationId() found or inserted and
+  // an analysis_id checked to exist once per analysis (known_analysis_), and no row is ever
+  // deleted. Checking each child row again costs 16 % of the writer's instructions (callgrind,
+  // bench_store), so the writer's connection skips the checks; the declared keys stay in the
+  // schema, and `PRAGMA foreign_key_check` verifies them (bench_store does after its run).
+  // SQLite ignores this pragma inside a transaction, hence here, before any batch.
+  db_.exec("PRAGMA foreign_keys=OFF");
   find_stream_ = db_.prepare(
       "SELECT analysis_id, expected_items, completed_at IS NOT NULL, analyzer_version IS NOT NULL "
       "FROM analyses WHERE stream_id = ?1");
@@ -72,6 +97,7 @@ SqliteWriter::SqliteWriter(Database& db) : db_(db) {
   set_version_ = db_.prepare("UPDATE analyses SET analyzer_version = ?2 WHERE analysis_id = ?1 AND analyzer_version IS NULL");
   set_expected_ = db_.prepare("UPDATE analyses SET expected_items = ?2 WHERE analysis_id = ?1");
   mark_complete_ = db_.prepare("UPDATE analyses SET completed_at = ?2 WHERE analysis_id = ?1 AND completed_at IS NULL");
+  analysis_exists_ = db_.prepare("SELECT 1 FROM analyses WHERE analysis_id = ?1");
   stored_items_ = db_.prepare("SELECT stream_item FROM configuration_results WHERE analysis_id = ?1 ORDER BY stream_item");
   insert_run_ = db_.prepare(
       "INSERT OR IGNORE INTO runs(run_id, generation_kind, seed, amplitude, generator_version, parameters, "
@@ -204,6 +230,13 @@ std::int64_t SqliteWriter::configurationId(const v1::AnalysedResult& result, con
 
 SqliteWriter::Outcome SqliteWriter::store(std::int64_t analysis_id, const v1::AnalysedResult& result,
                                           const v1::Configuration& config) {
+  if (analysis_id != known_analysis_) {
+    analysis_exists_.bind(1, analysis_id);
+    const bool known = analysis_exists_.step();
+    analysis_exists_.reset();
+    if (!known) throw StoreError("analysis " + std::to_string(analysis_id) + " does not exist");
+    known_analysis_ = analysis_id;
+  }
   const std::int64_t config_id = configurationId(result, config);
   result_exists_.bind(1, analysis_id).bind(2, config_id).bind(3, i64(result.item()));
   const bool exists = result_exists_.step();
@@ -234,46 +267,59 @@ SqliteWriter::Outcome SqliteWriter::store(std::int64_t analysis_id, const v1::An
   r.run();
 
   // Spheres go kSphereBlock rows per statement: one step per block instead of per row is most
-  // of what it costs to write them; the remainder uses the one-row statement.
+  // of what it costs to write them; the remainder uses the one-row statement. Every parameter
+  // is bound on every row (NULLs explicitly), so the statements are rewound without clearing
+  // their bindings.
+  const bool with_alpha = a.sphere_alpha_size() == n;
+  const bool with_bridge = a.sphere_bridge_size() == n;
+  const bool with_volume = a.tetrahedron_volume_size() == n;
   auto bindSphere = [&](Statement& s, int first, std::int64_t i) {
     const bool fixed = i >= n;
     const auto& pos = fixed ? config.base_positions() : config.positions();
     const int k = static_cast<int>(fixed ? i - n : i);
     s.bind(first, analysis_id).bind(first + 1, config_id).bind(first + 2, i).bind(first + 3, pos[3 * k]);
     s.bind(first + 4, pos[3 * k + 1]).bind(first + 5, pos[3 * k + 2]).bind(first + 6, static_cast<std::int64_t>(fixed));
-    if (!fixed) {
-      for (int j = 0; j < 3; ++j) s.bind(first + 7 + j, static_cast<std::int64_t>(config.supports(3 * k + j)));
-      if (a.sphere_alpha_size() == n && a.sphere_alpha(k) >= 0)
-        s.bind(first + 10, static_cast<std::int64_t>(a.sphere_alpha(k)));
-      if (a.sphere_bridge_size() == n) s.bind(first + 11, static_cast<std::int64_t>(a.sphere_bridge(k)));
-      if (a.tetrahedron_volume_size() == n) s.bind(first + 12, a.tetrahedron_volume(k));
+    if (fixed) {
+      for (int c = 7; c <= 12; ++c) s.bindNull(first + c);
+      return;
     }
+    for (int j = 0; j < 3; ++j) s.bind(first + 7 + j, static_cast<std::int64_t>(config.supports(3 * k + j)));
+    if (with_alpha && a.sphere_alpha(k) >= 0) s.bind(first + 10, static_cast<std::int64_t>(a.sphere_alpha(k)));
+    else s.bindNull(first + 10);
+    if (with_bridge) s.bind(first + 11, static_cast<std::int64_t>(a.sphere_bridge(k)));
+    else s.bindNull(first + 11);
+    if (with_volume) s.bind(first + 12, a.tetrahedron_volume(k));  // NaN binds NULL
+    else s.bindNull(first + 12);
   };
   std::int64_t i = 0;
   for (; i + kSphereBlock <= n + nb; i += kSphereBlock) {
     for (int row = 0; row < kSphereBlock; ++row)
       bindSphere(insert_sphere_block_, 1 + kSphereColumns * row, i + row);
-    insert_sphere_block_.run();
+    insert_sphere_block_.runKeepingBindings();
   }
   for (; i < n + nb; ++i) {
     bindSphere(insert_sphere_, 1, i);
-    insert_sphere_.run();
+    insert_sphere_.runKeepingBindings();
   }
   counts_.spheres += static_cast<std::uint64_t>(n + nb);
 
   const bool geometry = a.request().bridge_geometry();
-  // Text parameters are bound with SQLITE_TRANSIENT (copied), so the JSON strings may go.
-  auto bindBridge = [&](Statement& s, int f, const v1::Bridge& b) {
+  // members and base are formatted into buffers reused across rows and configurations and bound
+  // without a copy: row r of a block owns buffers 2r and 2r + 1 until the block is stepped.
+  auto bindBridge = [&](Statement& s, int f, int row, const v1::Bridge& b) {
     s.bind(f, analysis_id).bind(f + 1, config_id).bind(f + 2, static_cast<std::int64_t>(b.label()));
     s.bind(f + 3, static_cast<std::int64_t>(b.size())).bind(f + 4, static_cast<std::int64_t>(b.n_base()));
-    s.bind(f + 5, jsonArray(b.members())).bind(f + 6, jsonArray(b.base()));
-    if (geometry) {
-      s.bind(f + 7, b.com_x()).bind(f + 8, b.com_y()).bind(f + 9, b.com_z());
-      if (b.axis_defined()) {
-        s.bind(f + 10, b.axis_x()).bind(f + 11, b.axis_y()).bind(f + 12, b.axis_z()).bind(f + 13, b.theta());
-        s.bind(f + 14, b.inertia());
-        if (b.size() > 1) s.bind(f + 15, b.sharpness());
-      }
+    s.bindStatic(f + 5, writeJsonArray(b.members(), json_buffers_[2 * row]));
+    s.bindStatic(f + 6, writeJsonArray(b.base(), json_buffers_[2 * row + 1]));
+    if (geometry) s.bind(f + 7, b.com_x()).bind(f + 8, b.com_y()).bind(f + 9, b.com_z());
+    else s.bindNull(f + 7).bindNull(f + 8).bindNull(f + 9);
+    if (geometry && b.axis_defined()) {
+      s.bind(f + 10, b.axis_x()).bind(f + 11, b.axis_y()).bind(f + 12, b.axis_z()).bind(f + 13, b.theta());
+      s.bind(f + 14, b.inertia());
+      if (b.size() > 1) s.bind(f + 15, b.sharpness());
+      else s.bindNull(f + 15);
+    } else {
+      for (int c = 10; c <= 15; ++c) s.bindNull(f + c);
     }
     s.bind(f + 16, static_cast<std::int64_t>(b.string_like())).bind(f + 17, static_cast<std::int64_t>(b.wraps()));
     s.bind(f + 18, static_cast<std::int64_t>(b.axis_defined()));
@@ -284,12 +330,12 @@ SqliteWriter::Outcome SqliteWriter::store(std::int64_t analysis_id, const v1::An
   int j = 0;
   for (; j + kBridgeBlock <= n_bridges; j += kBridgeBlock) {
     for (int row = 0; row < kBridgeBlock; ++row)
-      bindBridge(insert_bridge_block_, 1 + kBridgeColumns * row, a.bridges(j + row));
-    insert_bridge_block_.run();
+      bindBridge(insert_bridge_block_, 1 + kBridgeColumns * row, row, a.bridges(j + row));
+    insert_bridge_block_.runKeepingBindings();
   }
   for (; j < n_bridges; ++j) {
-    bindBridge(insert_bridge_, 1, a.bridges(j));
-    insert_bridge_.run();
+    bindBridge(insert_bridge_, 1, 0, a.bridges(j));
+    insert_bridge_.runKeepingBindings();
   }
   counts_.bridges += static_cast<std::uint64_t>(a.bridges_size());
   ++counts_.configurations;

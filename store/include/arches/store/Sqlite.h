@@ -58,6 +58,9 @@ class Statement {
   Statement& bind(int index, std::int64_t value);
   Statement& bind(int index, double value);  // NaN is stored as NULL (SQLite has no NaN)
   Statement& bind(int index, std::string_view text);
+  // The caller keeps `text` alive and unchanged until the statement is next stepped to its end
+  // and rewound or reset: SQLite reads it in place instead of copying it.
+  Statement& bindStatic(int index, std::string_view text);
   Statement& bindBlob(int index, const void* data, std::size_t size);
   Statement& bindNull(int index);
   template <class T>
@@ -68,6 +71,10 @@ class Statement {
   bool step();      // true if a row is available
   void run();       // step to completion, then reset
   void reset();     // reset and clear bindings
+  // Reset but keep the bindings: for statements whose caller rebinds every parameter each time,
+  // which saves clearing hundreds of parameters of a multi-row INSERT.
+  void rewind();
+  void runKeepingBindings();  // step to completion, then rewind
 
   std::int64_t columnInt(int column) const;
   double columnDouble(int column) const;

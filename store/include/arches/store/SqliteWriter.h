@@ -30,7 +30,8 @@ struct StoreCounts {
 
 class SqliteWriter {
  public:
-  // Migrates the database to the latest schema first.
+  // Migrates the database to the latest schema first, then turns foreign-key enforcement off
+  // on `db`'s connection: the writer's references hold by construction (see SqliteWriter.cpp).
   explicit SqliteWriter(Database& db);
 
   std::optional<StreamRecord> findStream(const std::string& stream_id);
@@ -55,9 +56,11 @@ class SqliteWriter {
 
   Database& db_;
   Statement find_stream_, insert_stream_, describe_stream_, set_version_, set_expected_, mark_complete_,
-      stored_items_, insert_run_, find_config_, insert_config_, result_exists_, insert_result_, insert_sphere_,
+      analysis_exists_, stored_items_, insert_run_, find_config_, insert_config_, result_exists_, insert_result_, insert_sphere_,
       insert_sphere_block_, insert_bridge_block_,
       insert_bridge_;
+  std::vector<std::string> json_buffers_;  // members/base text of a block's rows, bound without a copy
+  std::int64_t known_analysis_ = 0;  // last analysis_id found in `analyses` (ids start at 1)
   StoreCounts counts_;
 };
 
