@@ -282,14 +282,18 @@ class RunsScript(unittest.TestCase):
                 if f.suffix in (".pb", ".params", ".done", ".csv") and not f.name.endswith(".feed.pb"):
                     shutil.copy(f, tmp / f.name)
             full = (tmp / "phi0.580.pb").read_bytes()
-            # A run still being written: one complete frame and half of the next.
-            length, shift, i = 0, 0, 0
-            while full[i] & 0x80:
-                length |= (full[i] & 0x7F) << shift
-                shift, i = shift + 7, i + 1
-            length |= full[i] << shift
-            first = i + 1 + length
-            (tmp / "phi0.580.pb").write_bytes(full[:first + (len(full) - first) // 2])
+            # A run still being written: one complete frame and half of the next (cut inside the
+            # second frame itself: frames differ in length, so half of the rest may hold a whole one).
+            def frame_end(start):
+                length, shift, i = 0, 0, start
+                while full[i] & 0x80:
+                    length |= (full[i] & 0x7F) << shift
+                    shift, i = shift + 7, i + 1
+                length |= full[i] << shift
+                return i + 1 + length
+            first = frame_end(0)
+            second = frame_end(first)
+            (tmp / "phi0.580.pb").write_bytes(full[:first + (second - first) // 2])
             (tmp / "phi0.580.done").unlink()
             script = [str(ROOT / "scripts" / "paper-runs.sh"), "--preset", "small", "--data-dir", str(tmp)]
             partial = subprocess.run(script + ["--partial"], capture_output=True, text=True, timeout=120)
