@@ -54,10 +54,24 @@ std::string_view writeJsonArray(const Range& values, std::string& out) {
 
 std::int64_t i64(std::uint64_t v) { return static_cast<std::int64_t>(v); }
 
-constexpr int kSphereBlock = 32;    // rows per multi-row INSERT (13 x 32 parameters, far below the limit)
+constexpr int kSphereBlock = 32;    // rows per multi-row INSERT (2 + 11 x 32 parameters, far below the limit)
 constexpr int kSphereColumns = 13;
 constexpr int kBridgeBlock = 32;
 constexpr int kBridgeColumns = 21;
+
+// VALUES rows of a multi-row INSERT whose first two columns (analysis_id, config_id) are the
+// same in every row: all rows share ?1 and ?2, so those are bound once per configuration, and
+// row r's own columns are ?(3 + r * (columns - 2)) onwards, as in the one-row statements.
+std::string blockValues(int rows, int columns) {
+  std::string sql;
+  int next = 3;
+  for (int r = 0; r < rows; ++r) {
+    sql += r ? ",(?1,?2" : "(?1,?2";
+    for (int c = 2; c < columns; ++c) sql += ",?" + std::to_string(next++);
+    sql += ')';
+  }
+  return sql;
+}
 
 }  // namespace
 
@@ -121,14 +135,13 @@ SqliteWriter::SqliteWriter(Database& db) : db_(db), json_buffers_(2 * kBridgeBlo
     std::string sql =
         "INSERT INTO spheres(analysis_id, config_id, sphere_id, x, y, z, fixed, support0, support1, support2, "
         "alpha, bridge, tetra_volume) VALUES ";
-    for (int r = 0; r < kSphereBlock; ++r) sql += r ? ",(?,?,?,?,?,?,?,?,?,?,?,?,?)" : "(?,?,?,?,?,?,?,?,?,?,?,?,?)";
+    sql += blockValues(kSphereBlock, kSphereColumns);
     insert_sphere_block_ = db_.prepare(sql);
     sql =
         "INSERT INTO bridges(analysis_id, config_id, label, size, base_count, members, base, com_x, com_y, com_z, "
         "axis_x, axis_y, axis_z, theta, inertia, sharpness, string_like, wraps, axis_defined, mutual_pairs, "
         "unstabilised) VALUES ";
-    const std::string row = "(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)";
-    for (int r = 0; r < kBridgeBlock; ++r) sql += (r ? "," : "") + row;
+    sql += blockValues(kBridgeBlock, kBridgeColumns);
     insert_bridge_block_ = db_.prepare(sql);
   }
   insert_bridge_ = db_.prepare(
@@ -277,28 +290,29 @@ SqliteWriter::Outcome SqliteWriter::store(std::int64_t analysis_id, const v1::An
     const bool fixed = i >= n;
     const auto& pos = fixed ? config.base_positions() : config.positions();
     const int k = static_cast<int>(fixed ? i - n : i);
-    s.bind(first, analysis_id).bind(first + 1, config_id).bind(first + 2, i).bind(first + 3, pos[3 * k]);
-    s.bind(first + 4, pos[3 * k + 1]).bind(first + 5, pos[3 * k + 2]).bind(first + 6, static_cast<std::int64_t>(fixed));
+    s.bind(first, i).bind(first + 1, pos[3 * k]);
+    s.bind(first + 2, pos[3 * k + 1]).bind(first + 3, pos[3 * k + 2]).bind(first + 4, static_cast<std::int64_t>(fixed));
     if (fixed) {
-      for (int c = 7; c <= 12; ++c) s.bindNull(first + c);
+      for (int c = 5; c <= 10; ++c) s.bindNull(first + c);
       return;
     }
-    for (int j = 0; j < 3; ++j) s.bind(first + 7 + j, static_cast<std::int64_t>(config.supports(3 * k + j)));
-    if (with_alpha && a.sphere_alpha(k) >= 0) s.bind(first + 10, static_cast<std::int64_t>(a.sphere_alpha(k)));
+    for (int j = 0; j < 3; ++j) s.bind(first + 5 + j, static_cast<std::int64_t>(config.supports(3 * k + j)));
+    if (with_alpha && a.sphere_alpha(k) >= 0) s.bind(first + 8, static_cast<std::int64_t>(a.sphere_alpha(k)));
+    else s.bindNull(first + 8);
+    if (with_bridge) s.bind(first + 9, static_cast<std::int64_t>(a.sphere_bridge(k)));
+    else s.bindNull(first + 9);
+    if (with_volume) s.bind(first + 10, a.tetrahedron_volume(k));  // NaN binds NULL
     else s.bindNull(first + 10);
-    if (with_bridge) s.bind(first + 11, static_cast<std::int64_t>(a.sphere_bridge(k)));
-    else s.bindNull(first + 11);
-    if (with_volume) s.bind(first + 12, a.tetrahedron_volume(k));  // NaN binds NULL
-    else s.bindNull(first + 12);
   };
+  for (Statement* s : {&insert_sphere_block_, &insert_sphere_}) s->bind(1, analysis_id).bind(2, config_id);
   std::int64_t i = 0;
   for (; i + kSphereBlock <= n + nb; i += kSphereBlock) {
     for (int row = 0; row < kSphereBlock; ++row)
-      bindSphere(insert_sphere_block_, 1 + kSphereColumns * row, i + row);
+      bindSphere(insert_sphere_block_, 3 + (kSphereColumns - 2) * row, i + row);
     insert_sphere_block_.runKeepingBindings();
   }
   for (; i < n + nb; ++i) {
-    bindSphere(insert_sphere_, 1, i);
+    bindSphere(insert_sphere_, 3, i);
     insert_sphere_.runKeepingBindings();
   }
   counts_.spheres += static_cast<std::uint64_t>(n + nb);
@@ -307,34 +321,35 @@ SqliteWriter::Outcome SqliteWriter::store(std::int64_t analysis_id, const v1::An
   // members and base are formatted into buffers reused across rows and configurations and bound
   // without a copy: row r of a block owns buffers 2r and 2r + 1 until the block is stepped.
   auto bindBridge = [&](Statement& s, int f, int row, const v1::Bridge& b) {
-    s.bind(f, analysis_id).bind(f + 1, config_id).bind(f + 2, static_cast<std::int64_t>(b.label()));
-    s.bind(f + 3, static_cast<std::int64_t>(b.size())).bind(f + 4, static_cast<std::int64_t>(b.n_base()));
-    s.bindStatic(f + 5, writeJsonArray(b.members(), json_buffers_[2 * row]));
-    s.bindStatic(f + 6, writeJsonArray(b.base(), json_buffers_[2 * row + 1]));
-    if (geometry) s.bind(f + 7, b.com_x()).bind(f + 8, b.com_y()).bind(f + 9, b.com_z());
-    else s.bindNull(f + 7).bindNull(f + 8).bindNull(f + 9);
+    s.bind(f, static_cast<std::int64_t>(b.label()));
+    s.bind(f + 1, static_cast<std::int64_t>(b.size())).bind(f + 2, static_cast<std::int64_t>(b.n_base()));
+    s.bindStatic(f + 3, writeJsonArray(b.members(), json_buffers_[2 * row]));
+    s.bindStatic(f + 4, writeJsonArray(b.base(), json_buffers_[2 * row + 1]));
+    if (geometry) s.bind(f + 5, b.com_x()).bind(f + 6, b.com_y()).bind(f + 7, b.com_z());
+    else s.bindNull(f + 5).bindNull(f + 6).bindNull(f + 7);
     if (geometry && b.axis_defined()) {
-      s.bind(f + 10, b.axis_x()).bind(f + 11, b.axis_y()).bind(f + 12, b.axis_z()).bind(f + 13, b.theta());
-      s.bind(f + 14, b.inertia());
-      if (b.size() > 1) s.bind(f + 15, b.sharpness());
-      else s.bindNull(f + 15);
+      s.bind(f + 8, b.axis_x()).bind(f + 9, b.axis_y()).bind(f + 10, b.axis_z()).bind(f + 11, b.theta());
+      s.bind(f + 12, b.inertia());
+      if (b.size() > 1) s.bind(f + 13, b.sharpness());
+      else s.bindNull(f + 13);
     } else {
-      for (int c = 10; c <= 15; ++c) s.bindNull(f + c);
+      for (int c = 8; c <= 13; ++c) s.bindNull(f + c);
     }
-    s.bind(f + 16, static_cast<std::int64_t>(b.string_like())).bind(f + 17, static_cast<std::int64_t>(b.wraps()));
-    s.bind(f + 18, static_cast<std::int64_t>(b.axis_defined()));
-    s.bind(f + 19, static_cast<std::int64_t>(b.mutual_pairs()));
-    s.bind(f + 20, static_cast<std::int64_t>(b.unstabilised()));
+    s.bind(f + 14, static_cast<std::int64_t>(b.string_like())).bind(f + 15, static_cast<std::int64_t>(b.wraps()));
+    s.bind(f + 16, static_cast<std::int64_t>(b.axis_defined()));
+    s.bind(f + 17, static_cast<std::int64_t>(b.mutual_pairs()));
+    s.bind(f + 18, static_cast<std::int64_t>(b.unstabilised()));
   };
+  for (Statement* s : {&insert_bridge_block_, &insert_bridge_}) s->bind(1, analysis_id).bind(2, config_id);
   const int n_bridges = a.bridges_size();
   int j = 0;
   for (; j + kBridgeBlock <= n_bridges; j += kBridgeBlock) {
     for (int row = 0; row < kBridgeBlock; ++row)
-      bindBridge(insert_bridge_block_, 1 + kBridgeColumns * row, row, a.bridges(j + row));
+      bindBridge(insert_bridge_block_, 3 + (kBridgeColumns - 2) * row, row, a.bridges(j + row));
     insert_bridge_block_.runKeepingBindings();
   }
   for (; j < n_bridges; ++j) {
-    bindBridge(insert_bridge_, 1, 0, a.bridges(j));
+    bindBridge(insert_bridge_, 3, 0, a.bridges(j));
     insert_bridge_.runKeepingBindings();
   }
   counts_.bridges += static_cast<std::uint64_t>(a.bridges_size());
