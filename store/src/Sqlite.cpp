@@ -29,6 +29,11 @@ Database::Database(const std::string& path, Mode mode) : path_(path) {
   if (mode == Mode::ReadWrite) {
     exec("PRAGMA journal_mode=WAL");
     exec("PRAGMA synchronous=NORMAL");
+    // The store takes a savepoint per item inside each batch; its statement journal (the
+    // pages a savepoint would restore) otherwise spills to a temporary file past 64 KiB, which
+    // cost the writer a third more CPU time (bench_store, /1 against /0). It is rebuilt on
+    // open, so keeping it in memory changes nothing for durability.
+    exec("PRAGMA temp_store=MEMORY");
   }
   exec("PRAGMA foreign_keys=ON");
 }
