@@ -20,31 +20,63 @@ DropAndRoll::DropAndRoll(Packing& packing, CellList& cells, DropAndRollOptions o
   if (options.max_segments < 1) throw InvalidGeometry("max_segments " + std::to_string(options.max_segments) + " must be positive");
 }
 
+namespace {
+
+// Indices of the `count` largest forces among `active`, largest first, ties in `active` order
+// (what a stable sort by decreasing force would put first), without allocating.
+template <std::size_t K>
+std::array<int, K> strongest(const SupportForces& forces, std::span<const int> active) {
+  std::array<int, K> pick{};
+  std::array<bool, 16> taken_small{};
+  std::vector<bool> taken_large;
+  if (active.size() > taken_small.size()) taken_large.assign(active.size(), false);
+  auto taken = [&](std::size_t j) -> bool { return active.size() > taken_small.size() ? taken_large[j] : taken_small[j]; };
+  for (std::size_t k = 0; k < K; ++k) {
+    std::size_t best = active.size();
+    for (std::size_t j = 0; j < active.size(); ++j) {
+      if (taken(j)) continue;
+      if (best == active.size() || forces.force[static_cast<std::size_t>(active[j])] > forces.force[static_cast<std::size_t>(active[best])]) best = j;
+    }
+    if (active.size() > taken_small.size()) taken_large[best] = true;
+    else taken_small[best] = true;
+    pick[k] = active[best];
+  }
+  return pick;
+}
+
+}  // namespace
+
 std::vector<Contact> DropAndRoll::contactsAt(int self, const Vec3& p) const {
   std::vector<Contact> out;
+  collectContacts(self, p, out);
+  return out;
+}
+
+void DropAndRoll::collectContacts(int self, const Vec3& p, std::vector<Contact>& out) const {
+  out.clear();
   const double reach = sigma_ + tolerance_;
+  // Rejects on the squared distance first, with a margin far above rounding, so the square
+  // root and the exact test below are only paid near contact.
+  const double reject2 = reach * reach * (1 + 1e-9);
   cells_.forEachNear(p, reach, [&](int id) {
     if (id == self) return;
     const Vec3 q = packing_.imageNear(packing_.position(id), p);
     const Vec3 d = p - q;
+    if (d.squaredNorm() > reject2) return;
     const double r = d.norm();
     if (r <= reach && r > 0) out.push_back({id, q, d / r});
   });
   if (p.z() - sigma_ / 2 <= tolerance_) out.push_back({kFloor, Vec3(p.x(), p.y(), 0.0), Vec3::UnitZ()});
   // Cell order depends on the history of insertions; sort so the NNLS sees a canonical order.
   std::sort(out.begin(), out.end(), [](const Contact& a, const Contact& b) { return a.id < b.id; });
-  return out;
 }
 
-SupportIds DropAndRoll::supportsFrom(const std::vector<Contact>& contacts, const SupportForces& forces) const {
+SupportIds DropAndRoll::supportsFrom(std::span<const Contact> contacts, const SupportForces& forces) const {
   for (int k : forces.active)
     if (contacts[static_cast<std::size_t>(k)].id == kFloor) return {kFloor, kFloor, kFloor};
   if (!carriesWeight(forces)) return {kUnstable, kUnstable, kUnstable};
   // More than three positive forces only in degenerate balances: keep the three largest.
-  std::vector<int> order = forces.active;
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-    return forces.force[static_cast<std::size_t>(a)] > forces.force[static_cast<std::size_t>(b)];
-  });
+  const std::array<int, 3> order = strongest<3>(forces, forces.active);
   SupportIds ids{};
   for (int k = 0; k < 3; ++k) ids[static_cast<std::size_t>(k)] = contacts[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])].id;
   std::sort(ids.begin(), ids.end());
@@ -63,14 +95,16 @@ Vec3 DropAndRoll::randomHorizontal() {
   return {std::cos(angle), std::sin(angle), 0.0};
 }
 
-Vec3 DropAndRoll::snap(Vec3 p, const std::vector<Contact>& constraints) const {
+Vec3 DropAndRoll::snap(Vec3 p, std::span<const Contact> constraints) const {
   // Gauss–Newton on |p − qⱼ| = σ (and z = σ/2): ≤ 3 rows, a correction of rounding size, so two
-  // minimum-norm steps reach machine precision.
+  // minimum-norm steps reach machine precision. Fixed maximum sizes keep it off the heap.
+  constexpr int kMaxRows = 4;
   const auto m = static_cast<Eigen::Index>(constraints.size());
   if (m == 0) return p;
+  if (m > kMaxRows) throw std::invalid_argument("drop and roll: snap onto " + std::to_string(m) + " constraints, at most 4 supported");
   for (int iteration = 0; iteration < 3; ++iteration) {
-    Eigen::MatrixXd jac(m, 3);
-    Eigen::VectorXd res(m);
+    Eigen::Matrix<double, Eigen::Dynamic, 3, 0, kMaxRows, 3> jac(m, 3);
+    Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxRows, 1> res(m);
     for (Eigen::Index j = 0; j < m; ++j) {
       const auto& c = constraints[static_cast<std::size_t>(j)];
       if (c.id == kFloor) {
@@ -90,7 +124,7 @@ Vec3 DropAndRoll::snap(Vec3 p, const std::vector<Contact>& constraints) const {
   return p;
 }
 
-DropAndRoll::Segment DropAndRoll::fall(int self, const Vec3& p, const std::vector<Contact>& contacts, double budget) const {
+DropAndRoll::Segment DropAndRoll::fall(int self, const Vec3& p, std::span<const Contact> contacts, double budget) const {
   auto touching = [&](int id) {
     return std::any_of(contacts.begin(), contacts.end(), [&](const Contact& c) { return c.id == id; });
   };
@@ -130,8 +164,8 @@ DropAndRoll::Segment DropAndRoll::fall(int self, const Vec3& p, const std::vecto
   return seg;
 }
 
-DropAndRoll::Segment DropAndRoll::roll(int self, const Vec3& p, const std::vector<Contact>& contacts,
-                                       const std::vector<int>& rolling_on, const SupportForces& forces, double budget,
+DropAndRoll::Segment DropAndRoll::roll(int self, const Vec3& p, std::span<const Contact> contacts,
+                                       std::span<const int> rolling_on, const SupportForces& forces, double budget,
                                        int& degenerate) {
   auto other_normals_ok = [&](const Vec3& direction) {
     for (std::size_t k = 0; k < contacts.size(); ++k) {
@@ -158,7 +192,7 @@ DropAndRoll::Segment DropAndRoll::roll(int self, const Vec3& p, const std::vecto
       const int stronger = forces.force[static_cast<std::size_t>(rolling_on[0])] >= forces.force[static_cast<std::size_t>(rolling_on[1])]
                                ? rolling_on[0] : rolling_on[1];
       ++degenerate;
-      return roll(self, p, contacts, {stronger}, forces, budget, degenerate);
+      return roll(self, p, contacts, std::span<const int>(&stronger, 1), forces, budget, degenerate);
     }
     path = *circle;
   }
@@ -180,11 +214,21 @@ DropAndRoll::Segment DropAndRoll::roll(int self, const Vec3& p, const std::vecto
     if (phi < best || (phi == best && best_id != kNoHit && id < best_id)) best = phi, best_id = id, best_q = q;
   };
   const double reach = path.radius + sigma_ + tolerance_;
+  // A sphere farther than ρ + σ from the circle's centre cannot meet the path; the margin keeps
+  // the squared test conservative, so only spheres that could give an event are solved for.
+  const double reject2 = reach * reach * (1 + 1e-9);
   const Box& box = packing_.box();
+  // Any image other than the nearest lies at least half a box side away in x or y: when that
+  // exceeds the reach (every box of 4σ or more), the nearest image is the only candidate.
+  const bool other_images = !(box.lx > 2 * reach && box.ly > 2 * reach);
   cells_.forEachNear(path.centre, reach, [&](int id) {
     if (id == self || on_path(id)) return;
-    // Small boxes can hold two images of one sphere within reach of the circle.
     const Vec3 q0 = packing_.imageNear(packing_.position(id), path.centre);
+    if (!other_images) {
+      if ((q0 - path.centre).squaredNorm() <= reject2) consider(id, q0);
+      return;
+    }
+    // Small boxes can hold two images of one sphere within reach of the circle.
     for (int sx = -1; sx <= 1; ++sx)
       for (int sy = -1; sy <= 1; ++sy) {
         const Vec3 q = q0 + Vec3(sx * box.lx, sy * box.ly, 0.0);
@@ -195,15 +239,14 @@ DropAndRoll::Segment DropAndRoll::roll(int self, const Vec3& p, const std::vecto
   if (path.centre.z() - path.radius - sigma_ / 2 <= tolerance_) consider(kFloor, Vec3::Zero());
 
   Segment seg{path.point(best), path.radius * best, best_id, best_q};
+  std::array<Contact, 3> constraints;
+  std::size_t m = 0;
+  for (int k : rolling_on) constraints[m++] = contacts[static_cast<std::size_t>(k)];
   if (best_id != kNoHit) {
-    std::vector<Contact> constraints;
-    for (int k : rolling_on) constraints.push_back(contacts[static_cast<std::size_t>(k)]);
-    constraints.push_back({best_id, best_q, Vec3::UnitZ()});
-    seg.end = snap(seg.end, constraints);
+    constraints[m++] = {best_id, best_q, Vec3::UnitZ()};
+    seg.end = snap(seg.end, std::span<const Contact>(constraints.data(), m));
   } else if (rolling_on.size() == 2) {
-    std::vector<Contact> constraints;
-    for (int k : rolling_on) constraints.push_back(contacts[static_cast<std::size_t>(k)]);
-    seg.end = snap(seg.end, constraints);
+    seg.end = snap(seg.end, std::span<const Contact>(constraints.data(), m));
   }
   return seg;
 }
@@ -215,23 +258,25 @@ TurnResult DropAndRoll::move(int id, double budget) {
   TurnResult result;
   Vec3 p = packing_.position(id);
   double remaining = budget;
-  std::vector<Vec3> normals;
+  const std::vector<Contact>& contacts = contacts_;
+  const SupportForces& forces = forces_;
   for (result.segments = 0; result.segments < options_.max_segments; ++result.segments) {
-    const auto contacts = contactsAt(id, p);
-    normals.clear();
-    for (const auto& c : contacts) normals.push_back(c.normal);
-    const SupportForces forces = solveSupportForces(normals);
+    collectContacts(id, p, contacts_);
+    normals_.clear();
+    for (const auto& c : contacts) normals_.push_back(c.normal);
+    solveSupportForces(normals_, forces_);
     const SupportIds supports = supportsFrom(contacts, forces);
     if (supports[0] != kUnstable) {
       result.status = TurnStatus::Stable;
       result.supports = supports;
       // Supports found within the tolerance (not by an event of this turn) are snapped to
       // exactly σ too; the correction is at most the tolerance.
-      std::vector<Contact> resting;
+      std::array<Contact, 3> resting;
+      std::size_t m = 0;
       for (const auto& c : contacts)
-        if (std::find(supports.begin(), supports.end(), c.id) != supports.end()) resting.push_back(c);
-      if (supports[0] == kFloor) resting.resize(1);
-      const Vec3 snapped = snap(p, resting);
+        if (m < resting.size() && std::find(supports.begin(), supports.end(), c.id) != supports.end()) resting[m++] = c;
+      if (supports[0] == kFloor) m = std::min<std::size_t>(m, 1);
+      const Vec3 snapped = snap(p, std::span<const Contact>(resting.data(), m));
       if (options_.snap_resting_supports && (snapped - p).norm() <= 2 * tolerance_) p = packing_.wrap(snapped);  // 2×: rounding of the gap itself
       break;
     }
@@ -239,13 +284,12 @@ TurnResult DropAndRoll::move(int id, double budget) {
       result.status = TurnStatus::BudgetExhausted;
       break;
     }
-    std::vector<int> rolling_on = forces.active;
+    std::span<const int> rolling_on(forces.active);
+    std::array<int, 2> two_largest{};
     if (rolling_on.size() > 2) {
       // Rank-deficient balance that does not carry the weight: keep the two largest forces.
-      std::stable_sort(rolling_on.begin(), rolling_on.end(), [&](int a, int b) {
-        return forces.force[static_cast<std::size_t>(a)] > forces.force[static_cast<std::size_t>(b)];
-      });
-      rolling_on.resize(2);
+      two_largest = strongest<2>(forces, forces.active);
+      rolling_on = std::span<const int>(two_largest);
       ++result.degenerate;
     }
     const Segment seg = rolling_on.empty() ? fall(id, p, contacts, remaining) : roll(id, p, contacts, rolling_on, forces, remaining, result.degenerate);

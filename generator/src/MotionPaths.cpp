@@ -32,6 +32,10 @@ double circleEntry(const CirclePath& path, const Vec3& q, double sigma) {
   const Vec3 w = path.centre - q;
   const double u = w.dot(path.e1), v = w.dot(path.e2);
   const double a = w.squaredNorm() + path.radius * path.radius - sigma * sigma;
+  // Most candidates never come within σ of the circle (a > b, no root): decide that from the
+  // squares, with a margin far above rounding, before paying for hypot, atan2 and acos.
+  const double b2 = 4 * path.radius * path.radius * (u * u + v * v);
+  if (a > 0 && a * a > b2 * (1 + 1e-9)) return kNoEvent;
   const double b = 2 * path.radius * std::hypot(u, v);
   return firstDownCrossing(a, b, std::atan2(v, u));
 }

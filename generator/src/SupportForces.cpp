@@ -2,33 +2,80 @@
 #include "arches/generator/SupportForces.h"
 
 #include <algorithm>
+#include <type_traits>
+#include <vector>
 #include <Eigen/Dense>
 
 namespace arches::generator {
 
 namespace {
 
-// Least-squares solution on the columns in `set` (minimum norm if they are dependent).
-Eigen::VectorXd solveOnSet(std::span<const Vec3> normals, const std::vector<int>& set, int* rank) {
-  Eigen::Matrix<double, 3, Eigen::Dynamic> a(3, static_cast<Eigen::Index>(set.size()));
+// A passive set holds at most one column per contact; a hard sphere has at most 12 sphere
+// contacts and the floor, so 16 columns keep the matrix on the stack. Larger sets (only in
+// synthetic inputs) take the heap-allocated path, with the same decomposition.
+constexpr int kStackColumns = 16;
+using StackMatrix = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kStackColumns>;
+using StackVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kStackColumns, 1>;
+using HeapMatrix = Eigen::Matrix<double, 3, Eigen::Dynamic>;
+
+template <class Matrix>
+void solveWith(std::span<const Vec3> normals, std::span<const int> set, int* rank, double* solution) {
+  Matrix a(3, static_cast<Eigen::Index>(set.size()));
   for (std::size_t k = 0; k < set.size(); ++k) a.col(static_cast<Eigen::Index>(k)) = normals[static_cast<std::size_t>(set[k])];
-  Eigen::CompleteOrthogonalDecomposition<Eigen::Matrix<double, 3, Eigen::Dynamic>> cod(a);
+  Eigen::CompleteOrthogonalDecomposition<Matrix> cod(a);
   // Normals are unit vectors, so a relative threshold on the pivots is scale-free.
   cod.setThreshold(1e-12);
   if (rank) *rank = static_cast<int>(cod.rank());
-  return cod.solve(Vec3::UnitZ());
+  if (!solution) return;
+  if constexpr (std::is_same_v<Matrix, StackMatrix>) {
+    const StackVector s = cod.solve(Vec3::UnitZ());
+    for (Eigen::Index k = 0; k < s.size(); ++k) solution[k] = s[k];
+  } else {
+    const Eigen::VectorXd s = cod.solve(Vec3::UnitZ());
+    for (Eigen::Index k = 0; k < s.size(); ++k) solution[k] = s[k];
+  }
 }
+
+// Least-squares solution on the columns in `set` (minimum norm if they are dependent), written
+// to solution[0 .. set.size()).
+void solveOnSet(std::span<const Vec3> normals, std::span<const int> set, int* rank, double* solution) {
+  if (set.size() <= static_cast<std::size_t>(kStackColumns)) solveWith<StackMatrix>(normals, set, rank, solution);
+  else solveWith<HeapMatrix>(normals, set, rank, solution);
+}
+
+// Per-thread work arrays of the active-set loop, reused across calls (no allocation once warm).
+struct Scratch {
+  std::vector<int> set, kept;
+  std::vector<char> in_set, banned;
+  std::vector<double> s;
+};
 
 }  // namespace
 
 SupportForces solveSupportForces(std::span<const Vec3> normals) {
-  const std::size_t n = normals.size();
   SupportForces out;
+  solveSupportForces(normals, out);
+  return out;
+}
+
+void solveSupportForces(std::span<const Vec3> normals, SupportForces& out) {
+  thread_local Scratch scratch;
+  const std::size_t n = normals.size();
   out.force.assign(n, 0.0);
-  std::vector<int> set;
+  out.active.clear();
+  out.descent = Vec3::Zero();
+  out.rank = 0;
+  std::vector<int>& set = scratch.set;
+  std::vector<int>& kept = scratch.kept;
+  set.clear();
   // in_set: 1 in the passive set; banned: entered and left again at once, a rounding-level
   // gradient that would otherwise be re-added forever.
-  std::vector<char> in_set(n, 0), banned(n, 0);
+  std::vector<char>& in_set = scratch.in_set;
+  std::vector<char>& banned = scratch.banned;
+  in_set.assign(n, 0);
+  banned.assign(n, 0);
+  std::vector<double>& s = scratch.s;
+  s.resize(n);
   const Vec3 z = Vec3::UnitZ();
   for (std::size_t outer = 0; outer < 4 * n + 8; ++outer) {
     Vec3 residual = z;
@@ -44,25 +91,25 @@ SupportForces solveSupportForces(std::span<const Vec3> normals) {
     set.push_back(best);
     in_set[static_cast<std::size_t>(best)] = 1;
     for (std::size_t inner = 0; inner < 4 * n + 8; ++inner) {
-      const Eigen::VectorXd s = solveOnSet(normals, set, nullptr);
-      if (s.size() == 0 || s.minCoeff() > 0) {
-        for (std::size_t k = 0; k < set.size(); ++k) out.force[static_cast<std::size_t>(set[k])] = s[static_cast<Eigen::Index>(k)];
+      solveOnSet(normals, set, nullptr, s.data());
+      if (set.empty() || *std::min_element(s.begin(), s.begin() + static_cast<std::ptrdiff_t>(set.size())) > 0) {
+        for (std::size_t k = 0; k < set.size(); ++k) out.force[static_cast<std::size_t>(set[k])] = s[k];
         break;
       }
       // Step from the current feasible point toward s until the first force reaches zero.
       double alpha = 1.0;
       std::size_t blocking = 0;
       for (std::size_t k = 0; k < set.size(); ++k) {
-        const double sk = s[static_cast<Eigen::Index>(k)];
+        const double sk = s[k];
         const double fk = out.force[static_cast<std::size_t>(set[k])];
         if (sk <= 0 && fk - sk > 0 && fk / (fk - sk) < alpha) alpha = fk / (fk - sk), blocking = k;
         if (sk <= 0 && !(fk - sk > 0)) alpha = 0, blocking = k;
       }
-      std::vector<int> kept;
+      kept.clear();
       for (std::size_t k = 0; k < set.size(); ++k) {
         const auto i = static_cast<std::size_t>(set[k]);
         double& fk = out.force[i];
-        fk += alpha * (s[static_cast<Eigen::Index>(k)] - fk);
+        fk += alpha * (s[k] - fk);
         if (k == blocking || fk <= 0) {
           fk = 0.0;
           in_set[i] = 0;
@@ -81,9 +128,8 @@ SupportForces solveSupportForces(std::span<const Vec3> normals) {
     else out.force[i] = 0.0;
     residual -= out.force[i] * normals[i];
   }
-  if (!out.active.empty()) solveOnSet(normals, out.active, &out.rank);
+  if (!out.active.empty()) solveOnSet(normals, out.active, &out.rank, nullptr);
   out.descent = -residual;
-  return out;
 }
 
 bool carriesWeight(const SupportForces& forces) {

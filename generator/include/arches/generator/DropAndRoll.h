@@ -12,6 +12,7 @@
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <vector>
 
 #include "arches/generator/CellList.h"
@@ -83,12 +84,14 @@ class DropAndRoll {
   };
   static constexpr int kNoHit = -100;
 
-  Segment fall(int self, const Vec3& p, const std::vector<Contact>& contacts, double budget) const;
-  Segment roll(int self, const Vec3& p, const std::vector<Contact>& contacts, const std::vector<int>& rolling_on,
+  // contactsAt into a caller's buffer (cleared first), so a turn reuses one allocation.
+  void collectContacts(int self, const Vec3& p, std::vector<Contact>& out) const;
+  Segment fall(int self, const Vec3& p, std::span<const Contact> contacts, double budget) const;
+  Segment roll(int self, const Vec3& p, std::span<const Contact> contacts, std::span<const int> rolling_on,
                const SupportForces& forces, double budget, int& degenerate);
-  // Moves p so that it sits at exactly σ from every listed sphere (z = σ/2 for the floor).
-  Vec3 snap(Vec3 p, const std::vector<Contact>& constraints) const;
-  SupportIds supportsFrom(const std::vector<Contact>& contacts, const SupportForces& forces) const;
+  // Moves p so that it sits at exactly σ from every listed sphere (z = σ/2 for the floor); at most 4.
+  Vec3 snap(Vec3 p, std::span<const Contact> constraints) const;
+  SupportIds supportsFrom(std::span<const Contact> contacts, const SupportForces& forces) const;
   Vec3 randomHorizontal();
 
   Packing& packing_;
@@ -97,6 +100,10 @@ class DropAndRoll {
   double sigma_;
   double tolerance_;  // contact tolerance as a distance
   Random nudges_;
+  // Per-segment work storage, kept between turns so the engine does not allocate per segment.
+  std::vector<Contact> contacts_;
+  std::vector<Vec3> normals_;
+  SupportForces forces_;
 };
 
 }  // namespace arches::generator

@@ -28,6 +28,9 @@ inline constexpr double kForceTolerance = 1e-12;
 // normals: unit outward contact normals (from the contact point toward the sphere centre).
 // Lawson–Hanson active-set NNLS; exact for the ≤ 3-dimensional problems met here.
 SupportForces solveSupportForces(std::span<const Vec3> normals);
+// The same solve into `out`, reusing its storage: the drop-and-roll engine calls it once per
+// segment and would otherwise allocate two vectors each time.
+void solveSupportForces(std::span<const Vec3> normals, SupportForces& out);
 
 // True if three (or more) sphere normals of rank 3 carry the whole weight with non-negative
 // forces: the three-contact stability test. (A floor contact is handled by the caller: its
