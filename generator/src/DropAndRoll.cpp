@@ -117,6 +117,8 @@ Vec3 DropAndRoll::snap(Vec3 p, std::span<const Contact> constraints) const {
         res[j] = r - sigma_;
       }
     }
+    // Already exact: the step would be zero, and so would every later one.
+    if ((res.array() == 0.0).all()) break;
     const Vec3 step = jac.completeOrthogonalDecomposition().solve(res);
     if (!step.allFinite()) break;
     p -= step;
@@ -221,7 +223,20 @@ DropAndRoll::Segment DropAndRoll::roll(int self, const Vec3& p, std::span<const 
   // Any image other than the nearest lies at least half a box side away in x or y: when that
   // exceeds the reach (every box of 4σ or more), the nearest image is the only candidate.
   const bool other_images = !(box.lx > 2 * reach && box.ly > 2 * reach);
-  cells_.forEachNear(path.centre, reach, [&](int id) {
+  if (!other_images && best <= kTwoPi / 2) {
+    // Only the arc up to the present best angle matters: an arc of at most half a circle lies in
+    // the ball on its chord, so a sphere can meet it only within half a chord + σ of the chord's
+    // midpoint (≈ 1.25σ at δ = σ/2, against ρ + σ ≈ 2σ around the circle's centre).
+    const Vec3 start = path.point(0), end = path.point(best);
+    const Vec3 mid = (start + end) / 2;
+    const double arc_reach = (end - start).norm() / 2 * (1 + 1e-9) + sigma_ + tolerance_ * 2;
+    const double arc_reject2 = arc_reach * arc_reach;
+    cells_.forEachNear(mid, arc_reach, [&](int id) {
+      if (id == self || on_path(id)) return;
+      const Vec3 q0 = packing_.imageNear(packing_.position(id), path.centre);
+      if ((q0 - mid).squaredNorm() <= arc_reject2 && (q0 - path.centre).squaredNorm() <= reject2) consider(id, q0);
+    });
+  } else cells_.forEachNear(path.centre, reach, [&](int id) {
     if (id == self || on_path(id)) return;
     const Vec3 q0 = packing_.imageNear(packing_.position(id), path.centre);
     if (!other_images) {

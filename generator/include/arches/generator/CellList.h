@@ -38,9 +38,7 @@ class CellList {
     int ix[kMaxSpan], iy[kMaxSpan];
     const int nxs = columnRange(p.x(), radius, cx_, nx_, ix);
     const int nys = columnRange(p.y(), radius, cy_, ny_, iy);
-    for (int b = 0; b < nys; ++b)
-      for (int a = 0; a < nxs; ++a)
-        for (int id : cells_[cellIndex(ix[a], iy[b], layer)]) f(id);
+    visitColumns(layer, ix, nxs, iy, nys, f);
   }
 
   template <class F>
@@ -48,11 +46,22 @@ class CellList {
     if (layers_ == 0) return;
     const int lo = std::max(0, layerOf(p.z() - radius));
     const int hi = std::min(static_cast<int>(layers_) - 1, layerOf(p.z() + radius));
-    for (int k = lo; k <= hi; ++k) forEachInLayer(k, p, radius, f);
+    if (lo > hi) return;
+    // The columns are the same in every layer: find them once.
+    int ix[kMaxSpan], iy[kMaxSpan];
+    const int nxs = columnRange(p.x(), radius, cx_, nx_, ix);
+    const int nys = columnRange(p.y(), radius, cy_, ny_, iy);
+    for (int k = lo; k <= hi; ++k) visitColumns(k, ix, nxs, iy, nys, f);
   }
 
  private:
   static constexpr int kMaxSpan = 64;
+  template <class F>
+  void visitColumns(int layer, const int* ix, int nxs, const int* iy, int nys, F& f) const {
+    for (int b = 0; b < nys; ++b)
+      for (int a = 0; a < nxs; ++a)
+        for (int id : cells_[cellIndex(ix[a], iy[b], layer)]) f(id);
+  }
   // Distinct periodic column indices covering [x - r, x + r]; returns how many.
   static int columnRange(double x, double r, double width, int n, int* out);
   std::size_t cellIndex(int ix, int iy, int layer) const {
