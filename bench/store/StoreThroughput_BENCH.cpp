@@ -1,6 +1,6 @@
 // Store throughput: bridge (and sphere) rows per second written by SqliteWriter in batched
 // transactions, on synthetic results shaped like the paper's packings (N mobile spheres, a
-// base monolayer, ~0.7 N bridges with members and base lists).
+// base monolayer, ≈ 0.42 N bridges with members and base lists: 934 at N = 2200).
 //   build/bench/store/bench_store --benchmark_counters_tabular=true
 #include <benchmark/benchmark.h>
 
