@@ -162,6 +162,8 @@ int main(int argc, char** argv) {
   serve_cmd->add_option("--hwm", serve_options.sockets.receive_hwm, "receive high-water mark (messages)")->capture_default_str();
 
   ReplayArgs replay_args;
+  // Replays bind their own port so they can run beside a live generator on the default one.
+  replay_args.producer.work_endpoint = transport::kDefaultReplayEndpoint;
   std::size_t replay_max_bytes = transport::kDefaultMaxMessageBytes;
   auto* replay_cmd = app.add_subcommand("replay", "send stored configurations to analyzer workers under a new analysis id");
   replay_cmd->add_option("--db", replay_args.db, "SQLite database file")->capture_default_str();
