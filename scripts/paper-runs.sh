@@ -226,7 +226,7 @@ print(count)
 PY
 }
 
-TODO=() STREAM=() INPUT=()
+PENDING=() STREAM=() INPUT=()
 for name in sequential "${SHAKEN[@]}"; do
   if (( PARTIAL == 0 )) && [[ ! -f "$DATA/$name.done" ]]; then die "$name is not generated"; fi
   have=$(stored "$TAG-$name") || die "cannot read $DB"
@@ -234,10 +234,10 @@ for name in sequential "${SHAKEN[@]}"; do
   if (( total == 0 )); then log "$name: no configuration written yet"; continue; fi
   if (( have > total )); then die "the store holds $have configurations of $TAG-$name but $DATA/$name.pb only $total"; fi
   if (( have == total )); then log "$name: already in the store ($have configurations)"; continue; fi
-  TODO+=("$name") STREAM+=("$TAG-$name-$have-$total") INPUT+=("$DATA/$name.feed.pb")
+  PENDING+=("$name") STREAM+=("$TAG-$name-$have-$total") INPUT+=("$DATA/$name.feed.pb")
 done
 
-if (( ${#TODO[@]} > 0 )); then
+if (( ${#PENDING[@]} > 0 )); then
   RUNTIME=$(mktemp -d /tmp/arches-paper-runs.XXXXXX)
   ENDPOINT=ipc://$RUNTIME
   mkdir -p "$(dirname "$DB")"
@@ -248,8 +248,8 @@ if (( ${#TODO[@]} > 0 )); then
     "$ANA" worker --input "$ENDPOINT/work" --results "$ENDPOINT/results" --name "paper-runs-$w" > "$DATA/worker-$w.log" 2>&1 &
     CHILDREN+=("$!")
   done
-  for i in "${!TODO[@]}"; do
-    name=${TODO[$i]}
+  for i in "${!PENDING[@]}"; do
+    name=${PENDING[$i]}
     log "$name: feeding $(basename "${INPUT[$i]}") to $WORKERS workers and the store as ${STREAM[$i]}"
     if ! "$STORE" feed -i "${INPUT[$i]}" --bind "$ENDPOINT/work" --control "$ENDPOINT/control" \
         --stream-id "${STREAM[$i]}" --timeout 300 2>> "$DATA/feed.log" | sed "s/^/[paper-runs]   /"; then
