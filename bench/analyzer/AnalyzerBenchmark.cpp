@@ -1,6 +1,5 @@
 // Cost of the analyzer: full exact analysis against N, what each descriptor adds, and the exact
 // main axis against its sampled estimate (cost and direction error) on large bases.
-#include <sys/resource.h>
 
 #include <atomic>
 #include <cmath>
@@ -11,6 +10,8 @@
 #include <vector>
 
 #include <benchmark/benchmark.h>
+
+#include "PeakMemory.h"
 
 #include "SyntheticPacking.h"
 #include "arches/analyzer/Analyzer.h"
@@ -38,12 +39,6 @@ namespace {
 
 using namespace arches;
 using namespace arches::analyzer;
-
-double maxRssMegabytes() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  return static_cast<double>(usage.ru_maxrss) / 1024.0;  // Linux reports kB
-}
 
 // The paper's 6σ box at N = 2200, widened as √N so the bed height stays ≈ 88 layers.
 v1::Configuration packingOf(std::int64_t n) {
@@ -84,7 +79,7 @@ void run(benchmark::State& state, const v1::AnalysisRequest& request) {
   }
   state.SetItemsProcessed(state.iterations() * state.range(0));
   if (out.bridges_size() > 0) reportPacking(state, out);
-  state.counters["maxrss_MB"] = maxRssMegabytes();
+  state.counters["maxrss_MB"] = arches::bench::peakRssMegabytes();
 }
 
 void BM_FullExact(benchmark::State& state) { run(state, defaultRequest()); }

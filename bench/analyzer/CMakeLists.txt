@@ -1,3 +1,3 @@
 # bench_analyzer: docs/analyzer.md lists the command and the figures measured with it.
 add_executable(bench_analyzer AnalyzerBenchmark.cpp)
-target_link_libraries(bench_analyzer PRIVATE arches_analyzer arches_analyzer_synthetic benchmark::benchmark arches_warnings)
+target_link_libraries(bench_analyzer PRIVATE arches_analyzer arches_analyzer_synthetic benchmark::benchmark arches_bench_common arches_warnings)

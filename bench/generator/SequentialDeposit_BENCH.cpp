@@ -2,19 +2,14 @@
 // and peak memory. Run one size per process so that the peak RSS belongs to that size:
 //   bench_generator --benchmark_filter='Sequential/2200/'
 #include <cmath>
-#include <sys/resource.h>
 
 #include <benchmark/benchmark.h>
+
+#include "PeakMemory.h"
 
 #include "arches/generator/SequentialDeposit.h"
 
 namespace {
-
-double peakRssMegabytes() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  return static_cast<double>(usage.ru_maxrss) / 1024.0;  // Linux reports kilobytes
-}
 
 void Sequential(benchmark::State& state) {
   arches::generator::SequentialParameters params;
@@ -30,7 +25,7 @@ void Sequential(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * state.range(0));
   state.counters["box_side"] = side;
   state.counters["unstable"] = static_cast<double>(unstable);
-  state.counters["peak_rss_MB"] = peakRssMegabytes();
+  state.counters["peak_rss_MB"] = arches::bench::peakRssMegabytes();
   state.counters["us_per_sphere"] = benchmark::Counter(static_cast<double>(state.iterations()) * static_cast<double>(state.range(0)),
                                                        benchmark::Counter::kIsRate | benchmark::Counter::kInvert,
                                                        benchmark::Counter::OneK::kIs1000);

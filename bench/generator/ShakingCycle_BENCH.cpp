@@ -3,19 +3,14 @@
 //   bench_shaking --benchmark_filter='ShakingCycle/2200/'
 // Two cycles run untimed first, so the timed ones start from a shaken (not sequential) packing.
 #include <cmath>
-#include <sys/resource.h>
 
 #include <benchmark/benchmark.h>
+
+#include "PeakMemory.h"
 
 #include "arches/generator/Shaking.h"
 
 namespace {
-
-double peakRssMegabytes() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  return static_cast<double>(usage.ru_maxrss) / 1024.0;  // Linux reports kilobytes
-}
 
 void ShakingCycle(benchmark::State& state) {
   arches::generator::ShakingParameters params;
@@ -50,7 +45,7 @@ void ShakingCycle(benchmark::State& state) {
   state.counters["unstable"] = static_cast<double>(unstable) / k;
   state.counters["phi"] = phi / k;
   state.counters["Z"] = z / k;
-  state.counters["peak_rss_MB"] = peakRssMegabytes();
+  state.counters["peak_rss_MB"] = arches::bench::peakRssMegabytes();
 }
 
 }  // namespace
