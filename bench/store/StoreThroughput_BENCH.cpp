@@ -1,7 +1,7 @@
 // Store throughput: bridge (and sphere) rows per second written by SqliteWriter in batched
 // transactions, on synthetic results shaped like the paper's packings (N mobile spheres, a
 // base monolayer, ≈ 0.42 N bridges with members and base lists: 934 at N = 2200).
-//   build/bench/store/bench_store --benchmark_counters_tabular=true
+//   build/bench/store/bench_store --benchmark_counters_tabular=true --benchmark_filter=2200/64
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -87,6 +87,10 @@ Sample makeSample(int n, std::uint64_t sequence, std::mt19937_64& rng) {
   return s;
 }
 
+// How a batch is written: the writer alone in one transaction, each item in its own savepoint
+// (the service up to commit 66b32f1), or storeBatch() (the service since).
+enum class Mode { WriterAlone = 0, Savepoints = 1, Batch = 2 };
+
 void BM_StoreBatch(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const int batch = static_cast<int>(state.range(1));
@@ -95,28 +99,48 @@ void BM_StoreBatch(benchmark::State& state) {
   for (int k = 0; k < 16; ++k) samples.push_back(makeSample(n, 0, rng));
   const std::string path = (std::filesystem::temp_directory_path() /
                             ("arches-bench-store-" + std::to_string(::getpid()) + ".db")).string();
-  const bool savepoints = state.range(2) != 0;
+  const auto mode = static_cast<Mode>(state.range(2));
+  // storeBatch() needs a whole batch at once, so the 16 samples are copied into a pool of a
+  // multiple of 16 (at least the batch): item `sequence` is pool[sequence % pool.size()], whose
+  // contents are samples[sequence % 16] in every mode, as before the pool existed.
+  std::vector<Sample> pool;
+  for (int k = 0; k < 16 * ((batch + 15) / 16); ++k) pool.push_back(samples[k % 16]);
   std::uint64_t bridges = 0, spheres = 0, sequence = 0;
+  std::vector<store::SqliteWriter::BatchItem> items(static_cast<std::size_t>(batch));
   {
     for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path + suffix);
     store::Database db(path);
     store::SqliteWriter writer(db);
     const auto stream = writer.ensureStream("bench", v1::STREAM_KIND_RUN, {});
+    // The next item, serialised as a producer would have sent it.
+    auto next = [&]() -> Sample& {
+      Sample& s = pool[sequence % pool.size()];
+      s.config.set_sequence(sequence);
+      s.result.set_item(sequence);
+      s.result.mutable_analysis()->set_sequence(sequence);
+      s.result.set_configuration(s.config.SerializeAsString());
+      bridges += static_cast<std::uint64_t>(s.result.analysis().bridges_size());
+      spheres += static_cast<std::uint64_t>(n + 60);
+      ++sequence;
+      return s;
+    };
     for (auto _ : state) {
+      if (mode == Mode::Batch) {
+        for (auto& item : items) {
+          Sample& s = next();
+          item = {stream.analysis_id, &s.result, &s.config};
+        }
+        const auto report = writer.storeBatch(items);
+        if (report.redone_item_by_item) state.SkipWithError(("a write failed: " + report.first_failure).c_str());
+        continue;
+      }
       store::Transaction tx(db);
       for (int k = 0; k < batch; ++k) {
-        Sample& s = samples[sequence % samples.size()];
-        s.config.set_sequence(sequence);
-        s.result.set_item(sequence);
-        s.result.mutable_analysis()->set_sequence(sequence);
-        s.result.set_configuration(s.config.SerializeAsString());
-        // As StoreService::flush does: each item in its own savepoint inside the batch.
-        if (savepoints) db.exec("SAVEPOINT item");
+        Sample& s = next();
+        // As StoreService::flush did up to commit 66b32f1: each item in its own savepoint.
+        if (mode == Mode::Savepoints) db.exec("SAVEPOINT item");
         writer.store(stream.analysis_id, s.result, s.config);
-        if (savepoints) db.exec("RELEASE item");
-        bridges += static_cast<std::uint64_t>(s.result.analysis().bridges_size());
-        spheres += static_cast<std::uint64_t>(n + 60);
-        ++sequence;
+        if (mode == Mode::Savepoints) db.exec("RELEASE item");
       }
       tx.commit();
     }
@@ -134,8 +158,15 @@ void BM_StoreBatch(benchmark::State& state) {
   state.counters["bridges/config"] = static_cast<double>(bridges) / static_cast<double>(std::max<std::uint64_t>(sequence, 1));
 }
 // N = 2200 (the paper) and 20000; 16 or 64 configurations per transaction (the store's default batch is 64).
-// Third argument: a savepoint per item as the store service takes (1) or none (0, the writer alone).
-BENCHMARK(BM_StoreBatch)->Args({2200, 16, 1})->Args({2200, 64, 1})->Args({20000, 4, 1})->Args({2200, 64, 0})->Unit(benchmark::kMillisecond)->UseRealTime();
+// Third argument: the Mode. The service's path is /2; /1 is what it did before, /0 the writer alone.
+BENCHMARK(BM_StoreBatch)
+    ->Args({2200, 16, 2})
+    ->Args({2200, 64, 2})
+    ->Args({20000, 4, 2})
+    ->Args({2200, 64, 1})
+    ->Args({2200, 64, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 

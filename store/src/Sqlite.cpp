@@ -29,10 +29,11 @@ Database::Database(const std::string& path, Mode mode) : path_(path) {
   if (mode == Mode::ReadWrite) {
     exec("PRAGMA journal_mode=WAL");
     exec("PRAGMA synchronous=NORMAL");
-    // The store takes a savepoint per item inside each batch; its statement journal (the
-    // pages a savepoint would restore) otherwise spills to a temporary file past 64 KiB, which
-    // cost the writer a third more CPU time (bench_store, /1 against /0). It is rebuilt on
-    // open, so keeping it in memory changes nothing for durability.
+    // A savepoint's statement journal (the pages it would restore) otherwise spills to a
+    // temporary file past 64 KiB: with a savepoint per item, as the store's slow path still
+    // takes (SqliteWriter::storeBatch), that cost a third more CPU time (bench_store /1
+    // against /0). It is not needed after a crash (the WAL is), so keeping it in memory changes
+    // nothing for durability.
     exec("PRAGMA temp_store=MEMORY");
   }
   exec("PRAGMA foreign_keys=ON");
@@ -66,6 +67,7 @@ void Database::exec(const std::string& sql) {
 Statement Database::prepare(std::string_view sql) { return Statement(db_, sql); }
 std::int64_t Database::lastInsertRowid() const { return sqlite3_last_insert_rowid(db_); }
 int Database::changes() const { return sqlite3_changes(db_); }
+bool Database::inTransaction() const { return sqlite3_get_autocommit(db_) == 0; }
 
 Statement::Statement(sqlite3* db, std::string_view sql) : db_(db), sql_(sql) {
   const char* tail = nullptr;
@@ -186,6 +188,10 @@ Transaction::~Transaction() {
 void Transaction::commit() {
   db_.exec("COMMIT");
   open_ = false;
+}
+void Transaction::rollback() {
+  open_ = false;
+  if (db_.inTransaction()) db_.exec("ROLLBACK");
 }
 
 }  // namespace arches::store

@@ -1,10 +1,12 @@
 // Row writers for runs, configurations, analyses, results, spheres and bridges.
 #include "arches/store/SqliteWriter.h"
 
+#include <algorithm>
 #include <charconv>
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <utility>
 
 #include "arches/schema/ConfigurationIO.h"
 #include "arches/store/Schema.h"
@@ -92,9 +94,10 @@ SqliteWriter::SqliteWriter(Database& db) : db_(db), json_buffers_(2 * kBridgeBlo
   migrate(db_);
   // Every reference this writer inserts holds by construction: a sphere or bridge row carries
   // the (analysis_id, config_id) of the configuration_results row store() inserted just before
-  // it in the same savepoint, that row the config_id configurationId() found or inserted and
-  // an analysis_id checked to exist once per analysis (known_analysis_), and no row is ever
-  // deleted. Checking each child row again costs 16 % of the writer's instructions (callgrind,
+  // it in the same transaction, that row the config_id findConfiguration() found or
+  // insertConfiguration() inserted and an analysis_id checked to exist once per analysis
+  // (known_analysis_, forgotten when a batch is rolled back), and no row is ever deleted.
+  // Checking each child row again costs 16 % of the writer's instructions (callgrind,
   // bench_store), so the writer's connection skips the checks; the declared keys stay in the
   // schema, and `PRAGMA foreign_key_check` verifies them (bench_store does after its run).
   // SQLite ignores this pragma inside a transaction, hence here, before any batch.
@@ -132,13 +135,19 @@ SqliteWriter::SqliteWriter(Database& db) : db_(db), json_buffers_(2 * kBridgeBlo
       "INSERT INTO spheres(analysis_id, config_id, sphere_id, x, y, z, fixed, support0, support1, support2, "
       "alpha, bridge, tetra_volume) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13)");
   {
+    // OR FAIL, not the default ABORT: a multi-row INSERT that may abort makes SQLite keep a
+    // statement journal, in memory here, of every page the statement changes, so that an abort
+    // can undo just that statement (135 000 mallocs and 3 % of the instructions per
+    // 64-configuration batch). The writer never needs that undo: a failed write rolls back the
+    // whole batch or the item's savepoint (storeBatch()), either of which also undoes the
+    // rows the failing statement had written.
     std::string sql =
-        "INSERT INTO spheres(analysis_id, config_id, sphere_id, x, y, z, fixed, support0, support1, support2, "
+        "INSERT OR FAIL INTO spheres(analysis_id, config_id, sphere_id, x, y, z, fixed, support0, support1, support2, "
         "alpha, bridge, tetra_volume) VALUES ";
     sql += blockValues(kSphereBlock, kSphereColumns);
     insert_sphere_block_ = db_.prepare(sql);
     sql =
-        "INSERT INTO bridges(analysis_id, config_id, label, size, base_count, members, base, com_x, com_y, com_z, "
+        "INSERT OR FAIL INTO bridges(analysis_id, config_id, label, size, base_count, members, base, com_x, com_y, com_z, "
         "axis_x, axis_y, axis_z, theta, inertia, sharpness, string_like, wraps, axis_defined, mutual_pairs, "
         "unstabilised) VALUES ";
     sql += blockValues(kBridgeBlock, kBridgeColumns);
@@ -201,19 +210,24 @@ std::vector<std::uint64_t> SqliteWriter::storedItems(std::int64_t analysis_id) {
   return items;
 }
 
-std::int64_t SqliteWriter::configurationId(const v1::AnalysedResult& result, const v1::Configuration& config) {
+std::optional<std::int64_t> SqliteWriter::findConfiguration(const v1::AnalysedResult& result,
+                                                            const v1::Configuration& config) {
   find_config_.bind(1, config.run_id()).bind(2, i64(config.sequence()));
-  if (find_config_.step()) {
-    const std::int64_t id = find_config_.columnInt(0);
-    const bool same = find_config_.columnBlob(1) == result.configuration();
+  if (!find_config_.step()) {
     find_config_.reset();
-    // Two different packings under one (run, sequence) would silently mix data: refuse.
-    if (!same)
-      throw StoreError("configuration " + config.run_id() + "#" + std::to_string(config.sequence()) +
-                       " is already stored with different contents");
-    return id;
+    return std::nullopt;
   }
+  const std::int64_t id = find_config_.columnInt(0);
+  const bool same = find_config_.columnBlob(1) == result.configuration();
   find_config_.reset();
+  // Two different packings under one (run, sequence) would silently mix data: refuse.
+  if (!same)
+    throw UnstorableItem("configuration " + config.run_id() + "#" + std::to_string(config.sequence()) +
+                         " is already stored with different contents");
+  return id;
+}
+
+std::int64_t SqliteWriter::insertConfiguration(const v1::AnalysedResult& result, const v1::Configuration& config) {
   const auto& g = config.generation();
   insert_run_.bind(1, config.run_id()).bind(2, generationName(g.kind())).bind(3, i64(g.seed()));
   insert_run_.bind(4, g.amplitude()).bind(5, g.generator_version());
@@ -241,23 +255,59 @@ std::int64_t SqliteWriter::configurationId(const v1::AnalysedResult& result, con
   return db_.lastInsertRowid();
 }
 
+void SqliteWriter::checkStorable(const v1::AnalysedResult& result, const v1::Configuration& config) {
+  const std::string name = "configuration " + config.run_id() + "#" + std::to_string(config.sequence());
+  auto refuse = [&](const std::string& why) { throw UnstorableItem(name + ": " + why); };
+  // The row writers index positions and supports by sphere: short arrays would be read past.
+  if (config.positions_size() % 3 != 0)
+    refuse(std::to_string(config.positions_size()) + " mobile coordinates, not a multiple of 3");
+  if (config.base_positions_size() % 3 != 0)
+    refuse(std::to_string(config.base_positions_size()) + " base coordinates, not a multiple of 3");
+  if (config.supports_size() != config.positions_size())
+    refuse(std::to_string(config.supports_size()) + " support ids for " + std::to_string(config.positions_size() / 3) +
+           " mobile spheres (three each)");
+  // NOT NULL columns: a NaN binds as NULL, and infinities are no coordinates either.
+  for (const auto* field : {&config.positions(), &config.base_positions()})
+    for (int k = 0; k < field->size(); ++k)
+      if (!std::isfinite((*field)[k]))
+        refuse(std::string(field == &config.positions() ? "positions" : "base_positions") + "[" +
+               std::to_string(k) + "] = " + std::to_string((*field)[k]) + " is not finite");
+  const std::pair<const char*, double> sizes[] = {
+      {"box.lx", config.box().lx()}, {"box.ly", config.box().ly()}, {"diameter", config.diameter()}};
+  for (const auto& [field, v] : sizes)
+    if (!std::isfinite(v)) refuse(std::string(field) + " = " + std::to_string(v) + " is not finite");
+  // (analysis_id, config_id, label) is the bridges table's key.
+  const auto& bridges = result.analysis().bridges();
+  labels_.clear();
+  for (const auto& b : bridges) labels_.push_back(b.label());
+  std::sort(labels_.begin(), labels_.end());
+  if (const auto twin = std::adjacent_find(labels_.begin(), labels_.end()); twin != labels_.end())
+    refuse("bridge label " + std::to_string(*twin) + " is repeated");
+}
+
 SqliteWriter::Outcome SqliteWriter::store(std::int64_t analysis_id, const v1::AnalysedResult& result,
                                           const v1::Configuration& config) {
+  // Everything that refuses the item comes before its first row (see storeBatch()).
   if (analysis_id != known_analysis_) {
     analysis_exists_.bind(1, analysis_id);
     const bool known = analysis_exists_.step();
     analysis_exists_.reset();
-    if (!known) throw StoreError("analysis " + std::to_string(analysis_id) + " does not exist");
+    if (!known) throw UnstorableItem("analysis " + std::to_string(analysis_id) + " does not exist");
     known_analysis_ = analysis_id;
   }
-  const std::int64_t config_id = configurationId(result, config);
-  result_exists_.bind(1, analysis_id).bind(2, config_id).bind(3, i64(result.item()));
+  checkStorable(result, config);
+  const std::optional<std::int64_t> stored_config = findConfiguration(result, config);
+  // A configuration not stored yet has no result either; the item may still be a duplicate by
+  // its stream item (NULL matches no config_id).
+  result_exists_.bind(1, analysis_id).bind(3, i64(result.item()));
+  if (stored_config) result_exists_.bind(2, *stored_config);
   const bool exists = result_exists_.step();
   result_exists_.reset();
   if (exists) {
     ++counts_.duplicates;
     return Outcome::Duplicate;
   }
+  const std::int64_t config_id = stored_config ? *stored_config : insertConfiguration(result, config);
   const v1::Analysis& a = result.analysis();
   const std::int64_t n = config.positions_size() / 3;
   const std::int64_t nb = config.base_positions_size() / 3;
@@ -315,7 +365,6 @@ SqliteWriter::Outcome SqliteWriter::store(std::int64_t analysis_id, const v1::An
     bindSphere(insert_sphere_, 3, i);
     insert_sphere_.runKeepingBindings();
   }
-  counts_.spheres += static_cast<std::uint64_t>(n + nb);
 
   const bool geometry = a.request().bridge_geometry();
   // members and base are formatted into buffers reused across rows and configurations and bound
@@ -352,9 +401,72 @@ SqliteWriter::Outcome SqliteWriter::store(std::int64_t analysis_id, const v1::An
     bindBridge(insert_bridge_, 3, 0, a.bridges(j));
     insert_bridge_.runKeepingBindings();
   }
+  // Counted only once every row is written: a store() that throws has counted nothing.
+  counts_.spheres += static_cast<std::uint64_t>(n + nb);
   counts_.bridges += static_cast<std::uint64_t>(a.bridges_size());
   ++counts_.configurations;
   return Outcome::Stored;
+}
+
+SqliteWriter::BatchReport SqliteWriter::storeBatch(std::span<const BatchItem> items) {
+  BatchReport report;
+  report.items.resize(items.size());
+  const StoreCounts before = counts_;
+  {
+    Transaction tx(db_);
+    bool failed = false;
+    try {
+      for (std::size_t k = 0; k < items.size(); ++k) {
+        ItemOutcome& out = report.items[k];
+        try {
+          out.kind = store(items[k].analysis_id, *items[k].result, *items[k].config) == Outcome::Stored
+                         ? ItemOutcome::Kind::Stored
+                         : ItemOutcome::Kind::Duplicate;
+        } catch (const UnstorableItem& e) {
+          // Refused before its first row: nothing to undo, the batch goes on.
+          out.kind = ItemOutcome::Kind::Rejected;
+          out.reason = e.what();
+        }
+      }
+    } catch (const StoreError& e) {
+      // A write failed with part of its item possibly written, and without a savepoint there
+      // is no undoing just that item: undo the batch and redo it item by item.
+      report.first_failure = e.what();
+      failed = true;
+      tx.rollback();
+    }
+    if (!failed) {
+      tx.commit();
+      return report;
+    }
+  }
+  report.redone_item_by_item = true;
+  counts_ = before;
+  // The rolled-back transaction may have been the one that made an analysis known.
+  known_analysis_ = 0;
+  storeItemByItem(items, report);
+  return report;
+}
+
+void SqliteWriter::storeItemByItem(std::span<const BatchItem> items, BatchReport& report) {
+  Transaction tx(db_);
+  for (std::size_t k = 0; k < items.size(); ++k) {
+    ItemOutcome& out = report.items[k];
+    out = {};
+    db_.exec("SAVEPOINT item");
+    try {
+      out.kind = store(items[k].analysis_id, *items[k].result, *items[k].config) == Outcome::Stored
+                     ? ItemOutcome::Kind::Stored
+                     : ItemOutcome::Kind::Duplicate;
+      db_.exec("RELEASE item");
+    } catch (const StoreError& e) {
+      db_.exec("ROLLBACK TO item");
+      db_.exec("RELEASE item");
+      out.kind = ItemOutcome::Kind::Rejected;
+      out.reason = e.what();
+    }
+  }
+  tx.commit();
 }
 
 }  // namespace arches::store

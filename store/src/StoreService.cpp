@@ -205,39 +205,47 @@ void StoreService::completeIfDone(const std::string& stream_id, StreamTracker& t
 
 void StoreService::flush() {
   if (pending_.empty()) return;
-  std::vector<std::pair<StreamTracker*, std::uint64_t>> landed;
-  {
-    Transaction tx(db_);
-    for (Pending& p : pending_) {
-      const auto& r = p.result;
-      StreamTracker& t = tracker(r.stream_id(), r.kind(), r.analysis().request());
-      if (!t.version_recorded && !r.analysis().analyzer_version().empty()) {
-        writer_.setAnalyzerVersion(t.analysisId(), r.analysis().analyzer_version());
-        t.version_recorded = true;
-      }
-      // One bad item must not cost the batch: each is its own savepoint.
-      db_.exec("SAVEPOINT item");
-      try {
-        const auto outcome = writer_.store(t.analysisId(), r, p.config);
-        db_.exec("RELEASE item");
-        if (outcome == SqliteWriter::Outcome::Duplicate) ++stats_.duplicates;
-        else {
-          ++stats_.stored;
-          stats_.bridges += static_cast<std::uint64_t>(r.analysis().bridges_size());
-        }
-        landed.emplace_back(&t, r.item());
-      } catch (const StoreError& e) {
-        db_.exec("ROLLBACK TO item");
-        db_.exec("RELEASE item");
-        rejections_.record("results", RejectedMessage("unstorable", r.stream_id() + " item " +
-                                                                        std::to_string(r.item()) + ": " + e.what()));
-      }
+  // Stream bookkeeping goes first, each write committed on its own: the batch's transaction
+  // may be rolled back and redone (SqliteWriter::storeBatch), and must not take with it an
+  // analysis row or analyzer version that a tracker already counts as recorded.
+  std::vector<StreamTracker*> trackers;
+  std::vector<SqliteWriter::BatchItem> items;
+  trackers.reserve(pending_.size());
+  items.reserve(pending_.size());
+  for (const Pending& p : pending_) {
+    const auto& r = p.result;
+    StreamTracker& t = tracker(r.stream_id(), r.kind(), r.analysis().request());
+    if (!t.version_recorded && !r.analysis().analyzer_version().empty()) {
+      writer_.setAnalyzerVersion(t.analysisId(), r.analysis().analyzer_version());
+      t.version_recorded = true;
     }
-    tx.commit();
+    trackers.push_back(&t);
+    items.push_back({t.analysisId(), &r, &p.config});
   }
+  const SqliteWriter::BatchReport report = writer_.storeBatch(items);
+  if (report.redone_item_by_item)
+    spdlog::warn("[store] a write failed in a batch of {}, which was redone item by item: {}", items.size(),
+                 report.first_failure);
   ++stats_.batches;
   const auto now = Clock::now();
-  for (auto& [t, item] : landed) t->markStored(item, now);
+  for (std::size_t k = 0; k < items.size(); ++k) {
+    const auto& r = pending_[k].result;
+    const auto& out = report.items[k];
+    switch (out.kind) {
+      case SqliteWriter::ItemOutcome::Kind::Rejected:
+        rejections_.record("results", RejectedMessage("unstorable", r.stream_id() + " item " +
+                                                                        std::to_string(r.item()) + ": " + out.reason));
+        continue;
+      case SqliteWriter::ItemOutcome::Kind::Duplicate:
+        ++stats_.duplicates;
+        break;
+      case SqliteWriter::ItemOutcome::Kind::Stored:
+        ++stats_.stored;
+        stats_.bridges += static_cast<std::uint64_t>(r.analysis().bridges_size());
+        break;
+    }
+    trackers[k]->markStored(r.item(), now);
+  }
   pending_.clear();
 }
 

@@ -37,6 +37,9 @@ class Database {
   Statement prepare(std::string_view sql);
   std::int64_t lastInsertRowid() const;
   int changes() const;
+  // False in autocommit mode, also after SQLite rolled a failed transaction back by itself
+  // (it does on some I/O and disk-full errors).
+  bool inTransaction() const;
   const std::string& path() const { return path_; }
   sqlite3* handle() const { return db_; }
 
@@ -103,6 +106,8 @@ class Transaction {
   Transaction(const Transaction&) = delete;
   Transaction& operator=(const Transaction&) = delete;
   void commit();
+  // Rolls back now, and is a no-op if SQLite already did.
+  void rollback();
 
  private:
   Database& db_;
