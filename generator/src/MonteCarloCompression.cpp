@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <string>
 
 namespace arches::generator {
@@ -23,6 +24,7 @@ MonteCarlo::MonteCarlo(Packing& packing, CellList& cells)
     : packing_(packing), cells_(cells), sigma_(packing.sigma()), sigma2_(packing.sigma() * packing.sigma()) {}
 
 bool MonteCarlo::overlaps(int self, const Vec3& p) const {
+  if (cells_stale_) throw std::logic_error("MonteCarlo::overlaps called while the cell list is being updated");
   bool hit = false;
   cells_.forEachNear(p, sigma_, [&](int id) {
     if (hit || id == self) return;
@@ -31,7 +33,15 @@ bool MonteCarlo::overlaps(int self, const Vec3& p) const {
   return hit;
 }
 
+void MonteCarlo::syncCells() {
+  if (!cells_stale_) return;
+  const std::size_t n_base = packing_.baseCount(), n_total = packing_.size();
+  for (std::size_t i = n_base; i < n_total; ++i) cells_.move(static_cast<int>(i), packing_.position(static_cast<int>(i)));
+  cells_stale_ = false;
+}
+
 void MonteCarlo::buildNeighbours(double step) {
+  syncCells();
   const std::size_t n_base = packing_.baseCount(), n_mobile = packing_.mobileCount();
   // A skin of a few steps keeps rebuilds to every few tens of sweeps at the adapted steps.
   skin_ = 0.3 * sigma_ + 4 * std::sqrt(3.0) * step * sigma_;
@@ -44,22 +54,29 @@ void MonteCarlo::buildNeighbours(double step) {
     const Vec3& p = packing_.position(id);
     reference_[m] = p;
     first_[m] = ids_.size();
+    by_distance_.clear();
     cells_.forEachNear(p, reach, [&](int j) {
-      if (j != id && packing_.minimumImage(packing_.position(j) - p).squaredNorm() <= reach2) ids_.push_back(j);
+      if (j == id) return;
+      const double d2 = packing_.minimumImage(packing_.position(j) - p).squaredNorm();
+      if (d2 <= reach2) by_distance_.emplace_back(d2, j);
     });
+    // Nearest first: most rejected trials hit one of the closest spheres, so the overlap test
+    // stops after a check or two instead of half the list. Ties by id keep the order exact.
+    std::sort(by_distance_.begin(), by_distance_.end());
+    for (const auto& entry : by_distance_) ids_.push_back(entry.second);
   }
   first_[n_mobile] = ids_.size();
   max_displacement_ = 0;
+  max_displacement2_ = 0;
   built_ = true;
 }
 
-bool MonteCarlo::overlapsNeighbour(int mobile, const Vec3& p) const {
+bool MonteCarlo::overlapsNeighbour(std::size_t m, const Vec3& p) const {
   // Stored positions are wrapped into the box and p is within a step of one, so every
   // separation lies within (−1.5 L, 1.5 L): one conditional shift gives the minimum image, which
   // is the hot path of the whole cycle (a division and nearbyint per neighbour otherwise).
   const double lx = packing_.box().lx, ly = packing_.box().ly;
   const double hx = lx / 2, hy = ly / 2;
-  const auto m = static_cast<std::size_t>(mobile);
   for (std::size_t k = first_[m]; k < first_[m + 1]; ++k) {
     const Vec3& q = packing_.position(ids_[k]);
     double dx = q.x() - p.x(), dy = q.y() - p.y();
@@ -74,6 +91,12 @@ bool MonteCarlo::overlapsNeighbour(int mobile, const Vec3& p) const {
 }
 
 SweepCount MonteCarlo::sweep(Random& random, double step, double temperature) {
+  const SweepCount count = sweepDeferringCells(random, step, temperature);
+  syncCells();
+  return count;
+}
+
+SweepCount MonteCarlo::sweepDeferringCells(Random& random, double step, double temperature) {
   SweepCount count;
   const std::size_t n_mobile = packing_.mobileCount();
   if (n_mobile == 0) return count;
@@ -82,7 +105,19 @@ SweepCount MonteCarlo::sweep(Random& random, double step, double temperature) {
   const double width = 2 * step * sigma_;
   const bool thermal = std::isfinite(temperature);
   const double reach = std::sqrt(3.0) * step * sigma_;  // farthest a trial can land
-  const Box& box = packing_.box();
+  const double lx = packing_.box().lx, ly = packing_.box().ly;
+  // Stored positions lie in [0, L) and a trial moves less than L, so one conditional shift wraps
+  // it, with the same result as Packing's general wrap (floor of a division per coordinate).
+  auto wrap = [](double x, double l) {
+    if (x < 0) {
+      x += l;
+      if (x >= l) x = 0;  // −tiny + l rounds to l
+    } else if (x >= l) {
+      x -= l;
+    }
+    return x;
+  };
+  auto minimumImage = [](double d, double l) { return d > l / 2 ? d - l : (d < -l / 2 ? d + l : d); };
   for (std::size_t trial = 0; trial < n_mobile; ++trial) {
     if (!built_ || 2 * max_displacement_ + reach >= skin_) buildNeighbours(step);
     // 53-bit uniform × n keeps the choice unbiased to far below anything measurable.
@@ -90,21 +125,26 @@ SweepCount MonteCarlo::sweep(Random& random, double step, double temperature) {
     const Vec3& old = packing_.position(id);
     const Vec3 d((random.uniform() - 0.5) * width, (random.uniform() - 0.5) * width, (random.uniform() - 0.5) * width);
     ++count.trials;
-    const Vec3 p = old + d;
+    Vec3 p = old + d;
     if (p.z() < floor_z) continue;
     // The Metropolis test is cheaper than the overlap test, so it goes first; it draws a
     // number only for uphill moves, which keeps the stream a function of the state alone.
     if (thermal && d.z() > 0 && !(random.uniform() < std::exp(-d.z() / (temperature * sigma_)))) continue;
-    const int mobile = id - static_cast<int>(first);
+    const auto mobile = static_cast<std::size_t>(id - static_cast<int>(first));
     if (overlapsNeighbour(mobile, p)) continue;
-    packing_.setPosition(id, p);
-    cells_.move(id, packing_.position(id));
+    p.x() = wrap(p.x(), lx);
+    p.y() = wrap(p.y(), ly);
+    packing_.setWrappedPosition(id, p);
+    cells_stale_ = true;  // the cell list is brought up to date before anything reads it
     ++count.accepted;
-    Vec3 moved = packing_.position(id) - reference_[static_cast<std::size_t>(mobile)];
-    // Wrapping can put the stored position a box length away from the reference.
-    moved.x() -= box.lx * std::nearbyint(moved.x() / box.lx);
-    moved.y() -= box.ly * std::nearbyint(moved.y() / box.ly);
-    max_displacement_ = std::max(max_displacement_, moved.norm());
+    const Vec3& reference = reference_[mobile];
+    const double mx = minimumImage(p.x() - reference.x(), lx), my = minimumImage(p.y() - reference.y(), ly);
+    const double mz = p.z() - reference.z();
+    const double moved2 = mx * mx + my * my + mz * mz;
+    if (moved2 > max_displacement2_) {
+      max_displacement2_ = moved2;
+      max_displacement_ = std::sqrt(moved2);
+    }
   }
   return count;
 }
@@ -113,7 +153,7 @@ CompressionReport MonteCarlo::compress(Random& random, const MonteCarloOptions& 
   CompressionReport report;
   step = std::clamp(step, options.min_step, options.max_step);
   for (int s = 0; s < options.sweeps; ++s) {
-    const SweepCount c = sweep(random, step, options.temperature);
+    const SweepCount c = sweepDeferringCells(random, step, options.temperature);
     report.moves.trials += c.trials;
     report.moves.accepted += c.accepted;
     report.last_acceptance = c.acceptance();
@@ -123,6 +163,7 @@ CompressionReport MonteCarlo::compress(Random& random, const MonteCarloOptions& 
       step = std::clamp(step * ratio, options.min_step, options.max_step);
     }
   }
+  syncCells();
   report.final_step = step;
   return report;
 }

@@ -41,7 +41,7 @@ std::map<std::string, std::string> describe(const SequentialParameters& p) {
       {"max_segments", std::to_string(p.drop.max_segments)},
       {"release_gap", text(p.release_gap)},
       {"drop_path_budget", "inf"},
-      {"prng", "mt19937_64, splitmix64-derived streams (0 base, 1 drops, 2 nudges)"},
+      {"prng", "xoshiro256**, splitmix64-derived streams (0 base, 1 drops, 2 nudges)"},
   };
 }
 

@@ -108,7 +108,7 @@ std::map<std::string, std::string> describe(const ShakingParameters& p) {
   m["bulk_bottom"] = text(p.bulk_bottom);
   m["bulk_top"] = text(p.bulk_top);
   m["preset"] = p.preset.empty() ? "none" : p.preset;
-  m["prng"] = "mt19937_64; per-cycle streams deriveSeed(deriveSeed(seed, 16|17), cycle) for Monte Carlo|nudges";
+  m["prng"] = "xoshiro256**; per-cycle streams deriveSeed(deriveSeed(seed, 16|17), cycle) for Monte Carlo|nudges";
   return m;
 }
 

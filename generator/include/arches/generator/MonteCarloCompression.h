@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "arches/generator/CellList.h"
@@ -64,7 +65,12 @@ class MonteCarlo {
   // spheres that moved at most d_j, so the lists stay complete while 2·max d + √3·step < skin;
   // the overlap test then gives exactly the cell-list answer, so results do not depend on them.
   void buildNeighbours(double step);
-  bool overlapsNeighbour(int mobile, const Vec3& p) const;
+  bool overlapsNeighbour(std::size_t mobile, const Vec3& p) const;
+  // Accepted moves leave the cell list behind (a cell lookup per move was a twentieth of the
+  // compression); syncCells() moves every mobile sphere to its cell before the lists are rebuilt
+  // and before sweep() or compress() return, so callers always see an exact cell list.
+  SweepCount sweepDeferringCells(Random& random, double step, double temperature);
+  void syncCells();
 
   Packing& packing_;
   CellList& cells_;
@@ -73,8 +79,11 @@ class MonteCarlo {
   std::vector<std::size_t> first_;   // neighbours of mobile m: ids_[first_[m] .. first_[m + 1])
   std::vector<int> ids_;
   std::vector<Vec3> reference_;      // mobile positions when the lists were built
+  std::vector<std::pair<double, int>> by_distance_;  // scratch of buildNeighbours
   double skin_ = 0;
   double max_displacement_ = 0;      // largest displacement of a mobile sphere since the build
+  double max_displacement2_ = 0;     // its square (compared per move without a square root)
+  bool cells_stale_ = false;
   bool built_ = false;
 };
 

@@ -53,6 +53,8 @@ class Packing {
   int addMobile(const Vec3& p);
   // Stores p wrapped into [0, lx) × [0, ly).
   void setPosition(int id, const Vec3& p);
+  // For callers that already hold p inside the box (the Monte Carlo inner loop): no wrap.
+  void setWrappedPosition(int id, const Vec3& p) { positions_[static_cast<std::size_t>(id)] = p; }
 
   // Shortest periodic representative of a displacement (z untouched).
   Vec3 minimumImage(Vec3 d) const {

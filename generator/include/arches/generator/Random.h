@@ -1,22 +1,36 @@
-// Portable seeded randomness: std::mt19937_64's output sequence is fixed by the standard, and
-// doubles are built here from 53 bits (std distributions are implementation-defined).
+// Portable seeded randomness for the generator: xoshiro256** (Blackman & Vigna), whose output is
+// defined bit for bit by its few lines below, seeded through SplitMix64; doubles are built here
+// from 53 bits (the std distributions are implementation-defined). It replaced std::mt19937_64
+// because the Monte Carlo compression draws four numbers per trial and the Mersenne Twister's
+// state refresh was a fifth of the compression's time (docs/shaking.md, "Cost").
 #pragma once
 
+#include <array>
 #include <cstdint>
-#include <random>
 
 namespace arches::generator {
 
 class Random {
  public:
-  explicit Random(std::uint64_t seed) : engine_(seed) {}
+  explicit Random(std::uint64_t seed);
   // Uniform in [0, 1), exactly 53 random bits.
-  double uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
+  double uniform() { return static_cast<double>(bits() >> 11) * 0x1.0p-53; }
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
-  std::uint64_t bits() { return engine_(); }
+  std::uint64_t bits() {
+    const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
+    const std::uint64_t t = s_[1] << 17;
+    s_[2] ^= s_[0];
+    s_[3] ^= s_[1];
+    s_[1] ^= s_[2];
+    s_[0] ^= s_[3];
+    s_[2] ^= t;
+    s_[3] = rotl(s_[3], 45);
+    return result;
+  }
 
  private:
-  std::mt19937_64 engine_;
+  static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+  std::array<std::uint64_t, 4> s_;
 };
 
 // Independent seeds for the parts of one run (base, drops, nudges) from the run's seed.
