@@ -27,6 +27,12 @@ Database::Database(const std::string& path, Mode mode) : path_(path) {
   }
   sqlite3_busy_timeout(db_, 10000);
   if (mode == Mode::ReadWrite) {
+    // Only a new database takes it (before its first page is written; WAL fixes it after).
+    // The store appends a batch's rows to eight b-trees and writes each page twice (WAL, then
+    // checkpoint): 16 KiB pages make a quarter of the write and read calls of 4 KiB ones and
+    // took 30-40 % less CPU per 64-configuration batch (bench_store /2, interleaved runs),
+    // while a one-configuration commit still rewrites only 16 KiB of each b-tree's last leaf.
+    exec("PRAGMA page_size=16384");
     exec("PRAGMA journal_mode=WAL");
     exec("PRAGMA synchronous=NORMAL");
     // A savepoint's statement journal (the pages it would restore) otherwise spills to a

@@ -234,6 +234,38 @@ TEST(StoreBatch, AnUnknownAnalysisIsRefusedWithItsId) {
   EXPECT_EQ(count(db, "SELECT COUNT(*) FROM configurations"), 0);
 }
 
+TEST(Database, ANewFileHas16KiBPagesAndAnOlderOneKeepsItsOwn) {
+  testing::TempDatabase fresh;
+  {
+    Database db(fresh.path);
+    SqliteWriter writer(db);
+    EXPECT_EQ(count(db, "PRAGMA page_size"), 16384);
+  }
+  testing::TempDatabase older;
+  {
+    // A file made with 4 KiB pages, as the store made them before.
+    Database db(older.path);
+    db.exec("PRAGMA journal_mode=DELETE");
+    db.exec("PRAGMA page_size=4096");
+    db.exec("VACUUM");
+    db.exec("PRAGMA journal_mode=WAL");
+  }
+  Database db(older.path);
+  SqliteWriter writer(db);
+  EXPECT_EQ(count(db, "PRAGMA page_size"), 4096);
+  {
+    Statement mode = db.prepare("PRAGMA journal_mode");
+    ASSERT_TRUE(mode.step());
+    EXPECT_EQ(mode.columnText(0), "wal");
+  }
+  const Batch batch;
+  const auto report = writer.storeBatch(batch.items(writer.ensureStream("s", v1::STREAM_KIND_RUN, {}).analysis_id));
+  for (const auto& item : report.items) EXPECT_EQ(item.kind, Kind::Stored);
+  Statement check = db.prepare("PRAGMA integrity_check");
+  ASSERT_TRUE(check.step());
+  EXPECT_EQ(check.columnText(0), "ok");
+}
+
 TEST(Transaction, RollbackAfterSqliteRolledBackByItselfIsANoOp) {
   testing::TempDatabase tmp;
   Database db(tmp.path);

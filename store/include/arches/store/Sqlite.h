@@ -23,9 +23,9 @@ class Statement;
 class Database {
  public:
   enum class Mode { ReadWrite, ReadOnly };
-  // Opens (creating for ReadWrite) and applies WAL, synchronous=NORMAL, temp_store=MEMORY (for
-  // ReadWrite), foreign_keys=ON and a busy timeout, so a reader (replay, Python) and the writer
-  // can share the file.
+  // Opens (creating for ReadWrite) and applies WAL, synchronous=NORMAL, temp_store=MEMORY and,
+  // for a new file, 16 KiB pages (for ReadWrite), foreign_keys=ON and a busy timeout, so a
+  // reader (replay, Python) and the writer can share the file.
   explicit Database(const std::string& path, Mode mode = Mode::ReadWrite);
   ~Database();
   Database(Database&&) noexcept;
