@@ -12,3 +12,6 @@ if(TARGET arches-generator)
   add_dependencies(generator_cli_tests arches-generator)
   target_compile_definitions(generator_cli_tests PRIVATE ARCHES_GENERATOR_EXE="$<TARGET_FILE:arches-generator>")
 endif()
+
+# Drop-and-roll variants (docs/shaking-variants.md), off by default.
+arches_add_test(shaking_variants_tests SOURCES ShakingVariants_TEST.cpp LIBS arches_generator)
