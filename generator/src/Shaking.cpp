@@ -39,10 +39,11 @@ struct Preset {
   double path_budget;
 };
 // Calibrated at N = 2200 in the 6σ × 6σ box, seed 1 (docs/shaking.md, scripts/calibrate-shaking.sh):
-// steady φ = 0.5590, 0.5814, 0.5950 and ⟨Z⟩ = 4.51, 4.56, 4.62. Below A ≈ 0.03 the amplitude
-// barely moves φ, so the denser states take their compaction from longer compressions.
+// steady φ = 0.5594, 0.5813, 0.5957 and ⟨Z⟩ = 4.53, 4.55, 4.65. Below A ≈ 0.03 the amplitude
+// barely moves φ, so the denser states take their compaction from longer compressions; the
+// loosest needs only 250 sweeps (500 at A = 0.11 gave the same φ at twice the compression cost).
 constexpr Preset kPresets[] = {
-    {"phi0.560", 0.11, 500, 0.5},
+    {"phi0.560", 0.08, 250, 0.5},
     {"phi0.580", 0.025, 750, 0.5},
     {"phi0.595", 0.012, 1000, 0.5},
 };
