@@ -1,6 +1,9 @@
 // arches-deposit-check: validates generator output files and measures what PHYSICS.md §6 asks
-// of a sequential deposit (invariants, α/Z, bulk φ and φ(z), tetrahedron volumes), per file and
-// pooled over all files. Thin: the measurements live in DepositChecks.
+// (invariants, α/Z, bulk φ and φ(z), tetrahedron volumes), per file and pooled over all files.
+// The verdict follows each configuration's generation kind: a sequential deposit must have
+// p(α = 0) = 1 and no unstabilised sphere; a shaken one may have mutual supports and "a few"
+// unstabilised spheres (the paper's words; < 1 % of N by default). Thin: the measurements live
+// in DepositChecks. Exit codes: 0 every configuration passed, 1 one failed, 2 bad arguments or input.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -31,6 +34,7 @@ int main(int argc, char** argv) {
   CLI::App app{"arches-deposit-check: invariants and structure of generator output"};
   std::vector<std::string> files;
   double tolerance = 1e-9, margin_bottom = 6, margin_top = 6, dz = 1, bandwidth = 0.003;
+  double max_unstable_fraction = 0.01;
   bool profile = false, histogram = false;
   app.add_option("files", files, "length-delimited Configuration files")->required()->check(CLI::ExistingFile);
   app.add_option("--tolerance", tolerance, "overlap/contact tolerance as a fraction of σ")->capture_default_str();
@@ -38,9 +42,19 @@ int main(int argc, char** argv) {
   app.add_option("--top", margin_top, "bulk slab ends this far below the top sphere centre (σ)")->capture_default_str();
   app.add_option("--dz", dz, "slab thickness of the φ(z) profile (σ)")->capture_default_str();
   app.add_option("--bandwidth", bandwidth, "Gaussian kernel width of the smoothed tetrahedron-volume mode (σ³)")->capture_default_str();
+  app.add_option("--max-unstable-fraction", max_unstable_fraction,
+                 "shaken configurations: largest accepted fraction of unstabilised spheres")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
   app.add_flag("--profile", profile, "print φ(z), averaged over the files");
   app.add_flag("--histogram", histogram, "print the pooled tetrahedron-volume histogram");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // Help exits 0; a bad argument exits 2, as every arches executable does.
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
 
   int failures = 0;
   Summary all;
@@ -61,11 +75,16 @@ int main(int argc, char** argv) {
         }
         const double mode = arches::generator::smoothedMode(volumes, bandwidth, 0, 1.0 / 6, 1e-4);
         const double vmax = volumes.empty() ? 0 : *std::max_element(volumes.begin(), volumes.end());
+        const auto n = static_cast<std::size_t>(c.positions_size() / 3);
+        const bool shaken = c.generation().kind() == arches::v1::GENERATION_KIND_SHAKEN;
+        // Everything but the unstabilised count must hold for every kind of output.
+        arches::generator::InvariantReport geometric = inv;
+        geometric.unstable_marked = 0;
         std::printf("file=%s run=%s n=%d base=%d top=%.3f\n", file.c_str(), c.run_id().c_str(), c.positions_size() / 3,
                     c.base_positions_size() / 3, top);
         std::printf("  invariants: %s max_overlap=%.3g max_support_gap=%.3g overlapping=%zu not_touching=%zu "
                     "failed_stability=%zu unstable=%zu floor=%zu outside_box=%zu nonfinite=%zu\n",
-                    inv.ok() ? "OK" : "FAIL", inv.max_overlap, inv.max_support_gap, inv.overlapping_pairs,
+                    geometric.ok() ? "OK" : "FAIL", inv.max_overlap, inv.max_support_gap, inv.overlapping_pairs,
                     inv.supports_not_touching, inv.failed_stability, inv.unstable_marked, inv.floor_supported,
                     inv.outside_box, inv.non_finite);
         std::printf("  alpha: p0=%zu p1=%zu p2=%zu p3=%zu  Z=%.6f\n", ms.count[0], ms.count[1], ms.count[2], ms.count[3], ms.meanZ());
@@ -73,7 +92,15 @@ int main(int argc, char** argv) {
         std::printf("  tetra: count=%zu smoothed_mode=%.4f max=%.6f above_sigma3/6=%zu near_sigma3/8=%zu (%.2f%%)\n",
                     volumes.size(), mode, vmax, above, spike,
                     volumes.empty() ? 0.0 : 100.0 * static_cast<double>(spike) / static_cast<double>(volumes.size()));
-        failures += !inv.ok() || ms.count[0] != static_cast<std::size_t>(c.positions_size() / 3) || above != 0;
+        const bool passed =
+            geometric.ok() && above == 0 &&
+            (shaken ? static_cast<double>(inv.unstable_marked) <= max_unstable_fraction * static_cast<double>(n)
+                    : inv.unstable_marked == 0 && ms.count[0] == n);
+        std::printf("  expects: %s -> %s\n",
+                    shaken ? "shaken (geometric invariants, few unstabilised spheres)"
+                           : "sequential (geometric invariants, p(alpha=0) = 1, none unstabilised)",
+                    passed ? "PASS" : "FAIL");
+        failures += !passed;
         all.phi.push_back(phi);
         all.volumes.insert(all.volumes.end(), volumes.begin(), volumes.end());
         if (profile) {

@@ -54,3 +54,37 @@ TEST(GeneratorCli, ExitCodes) {
   EXPECT_EQ(run("sequential --lx 1 --output " + temp("x.pb")), 2);         // box narrower than 2σ
   EXPECT_EQ(run("sequential --n 5 --output /nonexistent-dir/x.pb"), 3);    // unwritable output
 }
+
+namespace {
+int runCheck(const std::string& args, std::string* output = nullptr) {
+  const std::string log = temp("check.log");
+  const std::string command = std::string(ARCHES_DEPOSIT_CHECK_EXE) + " " + args + " >" + log + " 2>&1";
+  const int status = std::system(command.c_str());
+  if (output) *output = slurp(log);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+}  // namespace
+
+// The check's verdict follows the generation kind: shaken output has mutual supports, which a
+// sequential deposit must not have.
+TEST(DepositCheckCli, JudgesEachConfigurationByItsKind) {
+  const std::string shaken = temp("shaken.pb"), relabelled = temp("relabelled.pb");
+  ASSERT_EQ(run("shake --n 150 --lx 4 --ly 4 --amplitude 0.1 --mc-sweeps 20 --cycles 2 --sample-every 1 --output " + shaken), 0);
+  std::string out;
+  EXPECT_EQ(runCheck(shaken, &out), 0) << out;
+  EXPECT_NE(out.find("expects: shaken"), std::string::npos) << out;
+
+  auto configs = arches::schema::readConfigurations(shaken);
+  ASSERT_EQ(configs.size(), 2u);
+  {
+    std::ofstream file(relabelled, std::ios::binary);
+    for (auto& c : configs) {
+      c.mutable_generation()->set_kind(arches::v1::GENERATION_KIND_SEQUENTIAL);
+      arches::schema::writeDelimited(file, c);
+    }
+  }
+  EXPECT_EQ(runCheck(relabelled, &out), 1) << out;
+  EXPECT_NE(out.find("expects: sequential"), std::string::npos) << out;
+  EXPECT_NE(out.find("verdict: FAIL"), std::string::npos) << out;
+  EXPECT_EQ(runCheck("--max-unstable-fraction 2 " + shaken), 2);  // out of range
+}
