@@ -18,6 +18,9 @@ namespace {
 // Random streams of a shaking run; the sequential deposit uses 0..2 of the same seed.
 constexpr std::uint64_t kMonteCarloStream = 16, kNudgeStream = 17;
 
+// The one parameter a checkpoint may be resumed with a different value of (docs/shaking.md).
+constexpr const char* kExtensibleParameter = "cycles";
+
 std::string text(double v) {
   char buffer[40];
   std::snprintf(buffer, sizeof buffer, "%.17g", v);
@@ -115,7 +118,10 @@ std::map<std::string, std::string> describe(const ShakingParameters& p) {
 
 std::string defaultRunId(const ShakingParameters& p) {
   std::uint64_t h = 1469598103934665603ull;  // FNV-1a of the parameter text
-  for (const auto& [k, v] : describe(p))
+  // The cycle count is left out so that an extended run keeps its id.
+  auto parameters = describe(p);
+  parameters.erase(kExtensibleParameter);
+  for (const auto& [k, v] : parameters)
     for (char ch : k + "=" + v + ";") h = (h ^ static_cast<unsigned char>(ch)) * 1099511628211ull;
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, "shaken-s%llu-%016llx", static_cast<unsigned long long>(p.initial.seed),
@@ -155,16 +161,26 @@ ShakingRun::ShakingRun(const ShakingParameters& params)
 ShakingRun::ShakingRun(const ShakingParameters& params, const ShakingState& s)
     : params_(params), packing_(s.box, s.sigma), cells_(s.box, s.sigma) {
   validate(params_);
-  const auto expected = describe(params_);
-  if (s.parameters != expected) {
+  // Every parameter but the number of cycles must match: a run may be extended (or shortened)
+  // by resuming it with another --cycles, and continues exactly as the longer run would have.
+  auto expected = describe(params_);
+  auto recorded = s.parameters;
+  expected.erase(kExtensibleParameter);
+  recorded.erase(kExtensibleParameter);
+  if (recorded != expected) {
     std::string diff;
     for (const auto& [k, v] : expected) {
-      const auto it = s.parameters.find(k);
-      if (it == s.parameters.end() || it->second != v)
-        diff += " " + k + "=" + v + " (checkpoint: " + (it == s.parameters.end() ? std::string("absent") : it->second) + ")";
+      const auto it = recorded.find(k);
+      if (it == recorded.end() || it->second != v)
+        diff += " " + k + "=" + v + " (checkpoint: " + (it == recorded.end() ? std::string("absent") : it->second) + ")";
     }
+    for (const auto& [k, v] : recorded)
+      if (!expected.count(k)) diff += " " + k + " absent (checkpoint: " + v + ")";
     throw CheckpointError("checkpoint was written by a run with other parameters:" + diff);
   }
+  if (s.cycle > params_.equilibrate + params_.cycles)
+    throw CheckpointError("checkpoint is at cycle " + std::to_string(s.cycle) + ", past this run's last cycle " +
+                          std::to_string(params_.equilibrate + params_.cycles));
   for (std::size_t i = 0; i < s.positions.size(); ++i) {
     if (i < s.n_base) packing_.addBase(s.positions[i]);
     else packing_.addMobile(s.positions[i]);

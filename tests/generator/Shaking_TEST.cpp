@@ -341,3 +341,33 @@ TEST(Shaking, ParametersAndPresetsAreChecked) {
   bad.sample_every = 0;
   EXPECT_THROW(validate(bad), InvalidGeometry);
 }
+
+// A finished run resumed with more cycles continues exactly as the longer run would have, under
+// the same run id; resuming past the end of a shorter plan is refused.
+TEST(Shaking, FinishedRunCanBeExtendedByResumingWithMoreCycles) {
+  ShakingParameters longer = smallRun();
+  longer.cycles = 4;
+  ShakingRun whole(longer);
+  const Collected reference = runAll(whole);
+
+  ShakingParameters shorter = longer;
+  shorter.cycles = 2;
+  ShakingRun first(shorter);
+  runAll(first);
+  ASSERT_TRUE(first.finished());
+  const auto path = scratch("extend.ckpt").string();
+  saveCheckpoint(path, first.state());
+  EXPECT_EQ(defaultRunId(shorter), defaultRunId(longer));
+
+  ShakingRun extended(longer, loadCheckpoint(path));
+  EXPECT_EQ(extended.cycle(), 2u);
+  const Collected tail = runAll(extended);
+  ASSERT_EQ(tail.configurations.size(), 2u);
+  ASSERT_EQ(reference.configurations.size(), 4u);
+  EXPECT_EQ(tail.configurations[0], reference.configurations[2]);
+  EXPECT_EQ(tail.configurations[1], reference.configurations[3]);
+
+  ShakingParameters too_short = longer;
+  too_short.cycles = 1;
+  EXPECT_THROW(ShakingRun(too_short, loadCheckpoint(path)), CheckpointError);
+}
