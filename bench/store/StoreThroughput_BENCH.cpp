@@ -157,9 +157,11 @@ void BM_StoreBatch(benchmark::State& state) {
   state.counters["configs/s"] = benchmark::Counter(static_cast<double>(sequence), benchmark::Counter::kIsRate);
   state.counters["bridges/config"] = static_cast<double>(bridges) / static_cast<double>(std::max<std::uint64_t>(sequence, 1));
 }
-// N = 2200 (the paper) and 20000; 16 or 64 configurations per transaction (the store's default batch is 64).
+// N = 2200 (the paper) and 20000; 1, 16 or 64 configurations per transaction (the store's batch is
+// at most 64, and one when results arrive slower than one per 250 ms or a producer waits).
 // Third argument: the Mode. The service's path is /2; /1 is what it did before, /0 the writer alone.
 BENCHMARK(BM_StoreBatch)
+    ->Args({2200, 1, 2})
     ->Args({2200, 16, 2})
     ->Args({2200, 64, 2})
     ->Args({20000, 4, 2})
