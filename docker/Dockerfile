@@ -1,11 +1,10 @@
 # Multi-stage image holding the three executables (arches-generator, arches-analyzer, arches-store).
 # Build from the repository root:  docker build -f docker/Dockerfile -t arches:latest .
 FROM debian:bookworm-slim AS build
-RUN apt-get update \
- && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
-      build-essential cmake pkg-config libeigen3-dev libprotobuf-dev protobuf-compiler \
-      libzmq3-dev cppzmq-dev libsqlite3-dev libcli11-dev libspdlog-dev libfmt-dev \
- && rm -rf /var/lib/apt/lists/*
+# The build packages come from the same list the README's set-up installs (a layer of its own, so
+# a source change does not reinstall them).
+COPY scripts/install-deps.sh /tmp/install-deps.sh
+RUN /tmp/install-deps.sh --build-only && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 COPY . .
 RUN cmake -S . -B /build -DCMAKE_BUILD_TYPE=Release -DARCHES_BUILD_TESTS=OFF -DARCHES_BUILD_BENCHMARKS=OFF \

@@ -1,20 +1,27 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages arches needs, only those missing. Safe to run repeatedly.
-#   scripts/install-deps.sh            build, test and plotting dependencies
-#   scripts/install-deps.sh --docker   also the Docker engine, compose v1 and debootstrap
+#   scripts/install-deps.sh              build, test and plotting dependencies
+#   scripts/install-deps.sh --docker     also the Docker engine, compose v1 and debootstrap
+#   scripts/install-deps.sh --build-only what compiling the executables needs (docker/Dockerfile)
 set -euo pipefail
 
-packages=(
+# One list for every place that installs: the image's build stage uses --build-only.
+build_packages=(
   build-essential cmake pkg-config
   libeigen3-dev libprotobuf-dev protobuf-compiler
-  libzmq3-dev cppzmq-dev libsqlite3-dev sqlite3
-  libgtest-dev libgmock-dev libbenchmark-dev
+  libzmq3-dev cppzmq-dev libsqlite3-dev
   libcli11-dev libspdlog-dev libfmt-dev
+)
+test_packages=(
+  sqlite3 libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-protobuf python3-numpy python3-matplotlib python3-zmq
 )
-if [[ "${1:-}" == "--docker" ]]; then
-  packages+=(docker.io docker-compose debootstrap iproute2)
-fi
+case "${1:-}" in
+  "") packages=("${build_packages[@]}" "${test_packages[@]}") ;;
+  --docker) packages=("${build_packages[@]}" "${test_packages[@]}" docker.io docker-compose debootstrap iproute2) ;;
+  --build-only) packages=("${build_packages[@]}") ;;
+  *) echo "[deps] error: unknown option '$1' (--docker or --build-only)" >&2; exit 2 ;;
+esac
 
 missing=()
 for p in "${packages[@]}"; do
