@@ -10,6 +10,6 @@ add_executable(bench_drop_and_roll DropAndRollTurn_BENCH.cpp)
 target_link_libraries(bench_drop_and_roll PRIVATE arches_generator benchmark::benchmark arches_bench_common arches_warnings)
 
 # Experiments on the shaking cycle's ingredients: one setting per run, one Markdown row
-# (docs/shaking-variants.md, scripts in its "Commands").
+# (docs/shaking-variants.md, "How it was measured"; bench/generator/shaking_variants.sh runs a list).
 add_executable(shaking_variants shaking_variants.cpp)
 target_link_libraries(shaking_variants PRIVATE arches_generator arches_analyzer CLI11::CLI11 spdlog::spdlog arches_warnings)
