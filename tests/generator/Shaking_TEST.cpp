@@ -371,3 +371,20 @@ TEST(Shaking, FinishedRunCanBeExtendedByResumingWithMoreCycles) {
   too_short.cycles = 1;
   EXPECT_THROW(ShakingRun(too_short, loadCheckpoint(path)), CheckpointError);
 }
+
+// Variant drop-and-roll settings must be visible in the recorded parameters (and so in the run id
+// and the checkpoint fingerprint); the default records none of them.
+TEST(Shaking, DropAndRollVariantsAreRecordedOnlyWhenSet) {
+  ShakingParameters p = smallRun();
+  const auto plain = describe(p);
+  EXPECT_EQ(plain.count("drop_requeue"), 0u);
+  EXPECT_EQ(plain.count("drop_budget_per_height"), 0u);
+  p.settle.order = SweepOrder::TopDown;
+  p.settle.requeue = Requeue::Immediately;
+  p.settle.budget_per_height = 0.01;
+  const auto variant = describe(p);
+  EXPECT_NE(variant.at("drop_order"), plain.at("drop_order"));
+  EXPECT_EQ(variant.at("drop_requeue"), "immediately");
+  EXPECT_EQ(variant.count("drop_budget_per_height"), 1u);
+  EXPECT_NE(defaultRunId(p), defaultRunId(smallRun()));
+}
