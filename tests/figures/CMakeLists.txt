@@ -26,3 +26,14 @@ add_test(NAME figures.statistics
          COMMAND ${ARCHES_PYTHON} -m unittest -v test_statistics
          WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(figures.statistics PROPERTIES TIMEOUT 60 ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
+
+# Bond-order crystallinity (scripts/crystallinity.py): harmonics against closed forms, FCC / ideal-gas
+# references, and a fresh sequential deposit when the generator is built.
+add_test(NAME figures.crystallinity
+         COMMAND ${ARCHES_PYTHON} -m unittest -v test_crystallinity
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(figures.crystallinity PROPERTIES TIMEOUT 60
+                     ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;ARCHES_PYTHON_BINDINGS=${CMAKE_BINARY_DIR}/python")
+if(TARGET arches-generator)
+  set_property(TEST figures.crystallinity APPEND PROPERTY ENVIRONMENT "ARCHES_GENERATOR=$<TARGET_FILE:arches-generator>")
+endif()
