@@ -171,6 +171,15 @@ def analyse(mobile, base, lx, ly, diameter=1.0, cutoff=DEFAULT_CUTOFF, bond=DEFA
         labels, counts = np.unique(roots, return_counts=True)
         largest = members[roots == labels[np.argmax(counts)]]
 
+    # Orientation of the crystal against the box: FCC with its (100) square layers lying flat and
+    # aligned with x and y (what a 6σ box commensurate with spacing σ invites) has 1/3 of its
+    # crystal–crystal bonds horizontal, all of them within 10° of an axis; a crystallite of random
+    # orientation has few horizontal bonds and 2/9 of those near an axis.
+    xx = crystalline[im] & crystalline[jm]
+    u = d[mm][xx] / np.linalg.norm(d[mm][xx], axis=1)[:, None] if xx.any() else np.zeros((0, 3))
+    flat = np.abs(u[:, 2]) < 0.15
+    azimuth = np.degrees(np.arctan2(u[flat, 1], u[flat, 0])) % 90.0
+    aligned = np.minimum(azimuth, 90.0 - azimuth) < 10.0
     # Global Q6 over every mobile-centred bond, the usual order parameter of the whole packing.
     mobile_sum = qsum[:n].sum(axis=0) / max(int(nb[:n].sum()), 1)
     q6_global = math.sqrt(4 * math.pi / (2 * L + 1) * full_dot(mobile_sum, mobile_sum))
@@ -191,6 +200,9 @@ def analyse(mobile, base, lx, ly, diameter=1.0, cutoff=DEFAULT_CUTOFF, bond=DEFA
         "q6_mean": float(q6[:n][nb[:n] > 0].mean()),
         "neighbours_mean": float(nb[:n].mean()),
         "bed_top": float(mobile[:, 2].max() / diameter),
+        "crystal_bonds": int(xx.sum()),
+        "crystal_bonds_horizontal": float(flat.mean()) if len(u) else None,
+        "horizontal_axis_aligned": float(aligned.mean()) if flat.any() else None,
         "profile_5sigma": profile,
         "crystalline": crystalline,
         "q6": q6[:n],
@@ -399,13 +411,15 @@ def main(argv=None):
         return 0
 
     print(f"{'id':>6} {'seq':>4} {'cycle':>6} {'phi':>7} {'xtal':>7} {'largest':>7} {'z range (σ)':>13} "
-          f"{'Q6':>7} {'<q6>':>6} {'<nb>':>5}")
+          f"{'Q6':>7} {'<q6>':>6} {'<nb>':>5} {'flat':>5} {'axis':>5}")
+    opt = lambda v: f"{v:5.2f}" if v is not None else "    -"
     for r in rows:
         zr = f"{r['cluster_zmin']:5.1f}-{r['cluster_zmax']:<5.1f}" if r["largest_cluster"] else "-"
         ph = f"{r['phi']:.4f}" if r["phi"] is not None else "-"
         cid = r["config_id"] if r["config_id"] is not None else "-"
         print(f"{cid:>6} {r['sequence']:>4} {r['cycle']:>6} {ph:>7} {r['crystalline_fraction']:7.4f} "
-              f"{r['largest_cluster']:>7} {zr:>13} {r['Q6']:7.4f} {r['q6_mean']:6.3f} {r['neighbours_mean']:5.2f}")
+              f"{r['largest_cluster']:>7} {zr:>13} {r['Q6']:7.4f} {r['q6_mean']:6.3f} {r['neighbours_mean']:5.2f} "
+              f"{opt(r['crystal_bonds_horizontal'])} {opt(r['horizontal_axis_aligned'])}")
     print(f"# {summary['configurations']} configurations, {summary['crystallised']} crystallised "
           f"(crystalline fraction > {args.crystallised}); mean fraction "
           f"{summary['mean_crystalline_fraction']:.4f}, max {summary['max_crystalline_fraction']:.4f}")

@@ -83,6 +83,9 @@ class BondOrder(unittest.TestCase):
         res = cx.analyse(pts, np.zeros((0, 3)), 6.0, 6.0)
         self.assertEqual(res["crystalline_fraction"], 1.0)
         self.assertAlmostEqual(res["neighbours_mean"], 12 - 8 / 20, places=12)  # top/bottom layers: 8
+        # (100) layers flat and along the axes: 4 of 12 bonds horizontal, every one on an axis.
+        self.assertAlmostEqual(res["crystal_bonds_horizontal"], (20 * 72) / (20 * 72 + 19 * 144), places=12)
+        self.assertEqual(res["horizontal_axis_aligned"], 1.0)
 
     def test_rotated_and_shaken_fcc_crystallite_is_found_whatever_its_orientation(self):
         rng = np.random.default_rng(7)
@@ -94,6 +97,15 @@ class BondOrder(unittest.TestCase):
         interior = np.linalg.norm(cube, axis=1) < 2.0
         self.assertTrue(res["crystalline"][interior].all())
         self.assertGreater(res["crystalline_fraction"], 0.6)
+
+    def test_square_layers_turned_off_the_axes_are_flat_but_not_aligned(self):
+        # The conventional FCC cube, z along [001]: its (100) layers lie flat but their nearest
+        # neighbours sit along the face diagonals, 45° off x and y: 1/3 of bonds horizontal, none on an axis.
+        cube = np.array([(a, b, c) for a in range(-5, 6) for b in range(-5, 6) for c in range(0, 8)
+                         if (a + b + c) % 2 == 0], float) / math.sqrt(2)
+        res = cx.analyse(cube + [50, 50, 1], np.zeros((0, 3)), 100.0, 100.0)
+        self.assertGreater(res["crystal_bonds_horizontal"], 0.3)
+        self.assertEqual(res["horizontal_axis_aligned"], 0.0)
 
     def test_ideal_gas_at_packing_density_has_no_crystal(self):
         rng = np.random.default_rng(11)
