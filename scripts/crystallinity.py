@@ -5,6 +5,7 @@ configuration the fraction of crystalline mobile spheres, the largest crystallin
     /usr/bin/python3 scripts/crystallinity.py data/paper3/phi0.580.pb [--csv data/paper3/phi0.580.pb.cycles.csv]
     /usr/bin/python3 scripts/crystallinity.py --db data/box12/arches.db [--run RUN] [--json]
     /usr/bin/python3 scripts/crystallinity.py data/paper3/phi0.580.pb --gr      # g(r), to place the cut-off
+    /usr/bin/python3 scripts/crystallinity.py --db arches.db --sql | sqlite3 ...  # table of configurations to exclude
 
 numpy only (Debian's python3): the l = 6 spherical harmonics come from the associated Legendre
 recurrence below. docs/crystallinity.md gives the method, the thresholds and the validation.
@@ -19,7 +20,7 @@ import sys
 import numpy as np
 
 L = 6
-DEFAULT_CUTOFF = 1.35      # σ; first minimum of g(r) in the shaken packings (docs/crystallinity.md)
+DEFAULT_CUTOFF = 1.30      # σ; first minimum of g(r), amorphous and crystallised alike (docs/crystallinity.md)
 DEFAULT_BOND = 0.7         # ten Wolde–Frenkel: normalised q6(i)·q6(j)* above this is a solid-like bond
 DEFAULT_MIN_BONDS = 7      # a sphere with at least this many solid-like bonds is crystalline
 
@@ -347,6 +348,9 @@ def main(argv=None):
     parser.add_argument("--merge-gap", type=int, default=20,
                         help="with --csv: runs above the threshold this many cycles apart or less are one event (%(default)s)")
     parser.add_argument("--gr", action="store_true", help="print g(r) of the first configuration and stop")
+    parser.add_argument("--sql", action="store_true",
+                        help="print SQL that records the crystallised configurations in a table `crystallised` "
+                             "(run_id, cycle, config_id, fraction) for excluding them in store queries")
     parser.add_argument("--json", action="store_true", help="one JSON document on stdout instead of the table")
     parser.add_argument("--bindings", default=os.path.join(here, "..", os.environ.get("ARCHES_BUILD_DIR", "build"),
                                                            "python"))
@@ -405,6 +409,14 @@ def main(argv=None):
     }
     if phi:
         summary["phi_series"] = compaction_events(phi, args.event_excess, args.merge_gap)
+    if args.sql:
+        print("CREATE TEMP TABLE IF NOT EXISTS crystallised "
+              "(run_id TEXT NOT NULL, cycle INTEGER NOT NULL, config_id INTEGER, fraction REAL NOT NULL);")
+        for r in crystallised:
+            run = r["run_id"].replace("'", "''")
+            cid = "NULL" if r["config_id"] is None else int(r["config_id"])
+            print(f"INSERT INTO crystallised VALUES ('{run}', {r['cycle']}, {cid}, {r['crystalline_fraction']:.4f});")
+        return 0
     if args.json:
         json.dump({"configurations": rows, "summary": summary}, sys.stdout, indent=1)
         print()

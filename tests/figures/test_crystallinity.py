@@ -78,7 +78,7 @@ class BondOrder(unittest.TestCase):
         self.assertAlmostEqual(res["Q6"], 0.5745, delta=0.03)   # surfaces pull a little
 
     def test_fcc_block_in_the_6_sigma_box_at_the_default_cutoff(self):
-        # The default 1.35σ takes in nothing beyond the 12 nearest (next shell at √2 σ).
+        # The default 1.30σ takes in nothing beyond the 12 nearest (next shell at √2 σ).
         pts = fcc_100_layers(6, 6, 20)
         res = cx.analyse(pts, np.zeros((0, 3)), 6.0, 6.0)
         self.assertEqual(res["crystalline_fraction"], 1.0)
