@@ -204,6 +204,7 @@ def analyse(mobile, base, lx, ly, diameter=1.0, cutoff=DEFAULT_CUTOFF, bond=DEFA
         "crystal_bonds": int(xx.sum()),
         "crystal_bonds_horizontal": float(flat.mean()) if len(u) else None,
         "horizontal_axis_aligned": float(aligned.mean()) if flat.any() else None,
+        "horizontal_azimuth_mod90_hist": np.histogram(azimuth, bins=9, range=(0.0, 90.0))[0].tolist(),
         "profile_5sigma": profile,
         "crystalline": crystalline,
         "q6": q6[:n],
