@@ -433,9 +433,12 @@ def main(argv=None):
         print(f"{cid:>6} {r['sequence']:>4} {r['cycle']:>6} {ph:>7} {r['crystalline_fraction']:7.4f} "
               f"{r['largest_cluster']:>7} {zr:>13} {r['Q6']:7.4f} {r['q6_mean']:6.3f} {r['neighbours_mean']:5.2f} "
               f"{opt(r['crystal_bonds_horizontal'])} {opt(r['horizontal_axis_aligned'])}")
-    print(f"# {summary['configurations']} configurations, {summary['crystallised']} crystallised "
-          f"(crystalline fraction > {args.crystallised}); mean fraction "
-          f"{summary['mean_crystalline_fraction']:.4f}, max {summary['max_crystalline_fraction']:.4f}")
+    if rows:
+        print(f"# {summary['configurations']} configurations, {summary['crystallised']} crystallised "
+              f"(crystalline fraction > {args.crystallised}); mean fraction "
+              f"{summary['mean_crystalline_fraction']:.4f}, max {summary['max_crystalline_fraction']:.4f}")
+    else:
+        print("# no configurations selected")
     if crystallised:
         print("# crystallised cycles:", " ".join(str(c) for c in summary["crystallised_cycles"]))
     if phi:
