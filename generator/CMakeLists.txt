@@ -21,3 +21,7 @@ if(TARGET arches-generator)
   target_link_libraries(arches_generator_stream PUBLIC arches_transport CLI11::CLI11 Threads::Threads PRIVATE arches_warnings)
   target_link_libraries(arches-generator PRIVATE arches_generator_stream)
 endif()
+
+# Developer tool: replays cycles from a shaking checkpoint and checks every turn for overlaps.
+add_executable(arches-cycle-check tools/cycle_check.cpp)
+target_link_libraries(arches-cycle-check PRIVATE arches_generator CLI11::CLI11 spdlog::spdlog arches_warnings)

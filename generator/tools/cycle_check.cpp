@@ -1,0 +1,75 @@
+// arches-cycle-check: replays the cycle after a shaking checkpoint and checks every drop-and-roll
+// turn as it happens: a turn that leaves its mover closer than σ(1 − tolerance) to any sphere is
+// printed with the mover's state, so an overlap found in the output can be traced to the turn
+// that made it. Exit codes: 0 no overlap made, 1 at least one, 2 bad arguments or checkpoint.
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include "arches/generator/Checkpoint.h"
+#include "arches/generator/Shaking.h"
+
+int main(int argc, char** argv) {
+  using namespace arches::generator;
+  CLI::App app{"arches-cycle-check: replay one shaking cycle from a checkpoint, checking every turn for overlaps"};
+  std::string checkpoint, preset;
+  ShakingParameters p;
+  double tolerance = 1e-9;
+  int cycles_to_run = 1;
+  app.add_option("--checkpoint", checkpoint, "checkpoint written by arches-generator shake")->required()->check(CLI::ExistingFile);
+  app.add_option("--preset", preset, "the run's preset")->check(CLI::IsMember(presetNames()));
+  app.add_option("--n", p.initial.n, "the run's number of mobile spheres")->capture_default_str();
+  app.add_option("--lx", p.initial.box.lx, "the run's box side in x (σ)")->capture_default_str();
+  app.add_option("--ly", p.initial.box.ly, "the run's box side in y (σ)")->capture_default_str();
+  app.add_option("--seed", p.initial.seed, "the run's seed")->capture_default_str();
+  app.add_option("--equilibrate", p.equilibrate, "the run's equilibration cycles")->capture_default_str();
+  app.add_option("--sample-every", p.sample_every, "the run's sampling interval")->capture_default_str();
+  app.add_option("--run-id", p.run_id, "the run's id");
+  app.add_option("--replay", cycles_to_run, "cycles to replay after the checkpoint")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--tolerance", tolerance, "overlap tolerance as a fraction of σ")->capture_default_str();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  std::size_t overlaps = 0;
+  try {
+    if (!preset.empty()) applyPreset(preset, p);
+    const ShakingState state = loadCheckpoint(checkpoint);
+    p.cycles = state.cycle + static_cast<std::uint64_t>(cycles_to_run) - std::min(state.cycle, p.equilibrate);
+    ShakingRun run(p, state);
+    const Packing& packing = run.packing();
+    const double sigma = packing.sigma(), limit = sigma * (1 - tolerance);
+    std::size_t turn = 0;
+    for (int k = 0; k < cycles_to_run; ++k) {
+      const std::uint64_t cycle = run.cycle() + 1;
+      turn = 0;
+      run.runCycle(nullptr, [&](int id, const TurnResult& result) {
+        ++turn;
+        const Vec3& p0 = packing.position(id);
+        for (std::size_t j = 0; j < packing.size(); ++j) {
+          const int other = static_cast<int>(j);
+          if (other == id) continue;
+          const double d = packing.minimumImage(packing.position(other) - p0).norm();
+          if (d >= limit) continue;
+          ++overlaps;
+          const auto& s = run.supports()[static_cast<std::size_t>(id) - packing.baseCount()];
+          std::printf("cycle %llu turn %zu: sphere %d (z %.6f) ends %.3g σ inside %d (z %.6f); status %d, %d segments, "
+                      "path %.6g, supports %d %d %d\n",
+                      static_cast<unsigned long long>(cycle), turn, id, p0.z(), (sigma - d) / sigma, other,
+                      packing.position(other).z(), static_cast<int>(result.status), result.segments, result.path_length,
+                      s[0], s[1], s[2]);
+        }
+      });
+      std::printf("cycle %llu: %zu turns checked\n", static_cast<unsigned long long>(cycle), turn);
+    }
+  } catch (const std::exception& e) {
+    spdlog::error("arches-cycle-check: {}", e.what());
+    return 2;
+  }
+  std::printf("overlapping turns: %zu\n", overlaps);
+  return overlaps == 0 ? 0 : 1;
+}
