@@ -209,8 +209,19 @@ DropAndRoll::Segment DropAndRoll::roll(int self, const Vec3& p, std::span<const 
   int best_id = kNoHit;
   Vec3 best_q = Vec3::Zero();
   const double grazing = tolerance_ / path.radius;  // path length ≈ 0, as an angle on this circle
+  // The circle is the exact locus at σ from the spheres rolled on, so its start point can lie up
+  // to ~σ/ρ tolerances away from p (p is within a tolerance of each, not exactly on the circle):
+  // on a small circle that can put the start point inside a neighbour that is no contact at p.
+  // Such a neighbour, if the path heads into it, is met at once (the snap below then places the
+  // sphere at σ from all three); its next down-crossing would otherwise be almost a turn away and
+  // the roll would pass through it.
+  const Vec3 circle_start = path.point(0);
   auto consider = [&](int id, const Vec3& q) {
-    const double phi = id == kFloor ? circleHeightEntry(path, sigma_ / 2) : circleEntry(path, q, sigma_);
+    double phi = id == kFloor ? circleHeightEntry(path, sigma_ / 2) : circleEntry(path, q, sigma_);
+    if (id != kFloor && !touching(id)) {
+      const Vec3 w = circle_start - q;
+      if (w.squaredNorm() < sigma_ * sigma_ && w.dot(path.e2) < 0) phi = 0;
+    }
     if (phi == kNoEvent) return;
     if (phi <= grazing && touching(id)) return;
     if (phi < best || (phi == best && best_id != kNoHit && id < best_id)) best = phi, best_id = id, best_q = q;

@@ -58,9 +58,9 @@ int main(int argc, char** argv) {
           ++overlaps;
           const auto& s = run.supports()[static_cast<std::size_t>(id) - packing.baseCount()];
           std::printf("cycle %llu turn %zu: sphere %d (z %.6f) ends %.3g σ inside %d (z %.6f); status %d, %d segments, "
-                      "path %.6g, supports %d %d %d\n",
+                      "%d degenerate, path %.6g, supports %d %d %d\n",
                       static_cast<unsigned long long>(cycle), turn, id, p0.z(), (sigma - d) / sigma, other,
-                      packing.position(other).z(), static_cast<int>(result.status), result.segments, result.path_length,
+                      packing.position(other).z(), static_cast<int>(result.status), result.segments, result.degenerate, result.path_length,
                       s[0], s[1], s[2]);
         }
       });
