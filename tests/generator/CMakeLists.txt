@@ -1,6 +1,6 @@
 arches_add_test(generator_tests
   SOURCES MotionPaths_TEST.cpp SupportForces_TEST.cpp CellList_TEST.cpp Base_TEST.cpp DropAndRoll_TEST.cpp
-          SequentialDeposit_TEST.cpp ConfigurationBuilder_TEST.cpp
+          SequentialDeposit_TEST.cpp ConfigurationBuilder_TEST.cpp DropAndRollRegression_TEST.cpp
   LIBS arches_generator)
 
 # Shaking cycles (issue 6): kept in its own executable so its suite runs and times separately.
