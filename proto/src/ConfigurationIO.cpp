@@ -27,11 +27,6 @@ std::string slurp(const std::string& path) {
   return buffer.str();
 }
 
-std::size_t firstNonSpace(const std::string& text, std::size_t from = 0) {
-  while (from < text.size() && std::isspace(static_cast<unsigned char>(text[from]))) ++from;
-  return from;
-}
-
 // Splits a JSON array of objects or a sequence of top-level objects into object texts by
 // tracking brace depth outside strings. Keeps the parser the protobuf one.
 std::vector<std::string> splitJsonObjects(const std::string& text, const std::string& path) {

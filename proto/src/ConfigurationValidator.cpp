@@ -51,7 +51,8 @@ void validate(const v1::Configuration& config, const ValidationOptions& options)
          " mobile spheres = " + std::to_string(3 * n_mobile) + " expected");
   const long long id_end = n_mobile + n_base;
   for (long long i = 0; i < n_mobile; ++i) {
-    const int s[3] = {config.supports(3 * i), config.supports(3 * i + 1), config.supports(3 * i + 2)};
+    const int row = static_cast<int>(3 * i);  // i < n_mobile, itself the size of a repeated field
+    const int s[3] = {config.supports(row), config.supports(row + 1), config.supports(row + 2)};
     int unstable = 0, floor = 0;
     for (int k = 0; k < 3; ++k) {
       // Built only on failure: this loop runs for every sphere of every analysed frame.
