@@ -8,6 +8,30 @@
 
 namespace arches::generator {
 
+namespace {
+
+// Separations between stored positions (in [0, L)) and points within a step of them lie in
+// (−1.5 L, 1.5 L): one conditional shift gives the minimum image (no division, no nearbyint).
+inline double nearestImage(double d, double l, double half) {
+  if (d > half) return d - l;
+  if (d < -half) return d + l;
+  return d;
+}
+
+// A coordinate at most a step outside [0, L), wrapped with the result of Packing's general wrap
+// (floor of a division per coordinate) in one conditional shift.
+inline double wrapNear(double x, double l) {
+  if (x < 0) {
+    x += l;
+    if (x >= l) x = 0;  // −tiny + l rounds to l
+  } else if (x >= l) {
+    x -= l;
+  }
+  return x;
+}
+
+}  // namespace
+
 void validate(const MonteCarloOptions& o) {
   if (o.sweeps < 0) throw InvalidGeometry("Monte Carlo sweeps " + std::to_string(o.sweeps) + " must not be negative");
   if (!(o.temperature > 0)) throw InvalidGeometry("Monte Carlo temperature " + std::to_string(o.temperature) + " must be positive");
@@ -81,10 +105,8 @@ bool MonteCarlo::overlapsNeighbour(std::size_t m, const Vec3& p) const {
     const Vec3& q = packing_.position(ids_[k]);
     double dx = q.x() - p.x(), dy = q.y() - p.y();
     const double dz = q.z() - p.z();
-    if (dx > hx) dx -= lx;
-    else if (dx < -hx) dx += lx;
-    if (dy > hy) dy -= ly;
-    else if (dy < -hy) dy += ly;
+    dx = nearestImage(dx, lx, hx);
+    dy = nearestImage(dy, ly, hy);
     if (dx * dx + dy * dy + dz * dz < sigma2_) return true;
   }
   return false;
@@ -106,18 +128,7 @@ SweepCount MonteCarlo::sweepDeferringCells(Random& random, double step, double t
   const bool thermal = std::isfinite(temperature);
   const double reach = std::sqrt(3.0) * step * sigma_;  // farthest a trial can land
   const double lx = packing_.box().lx, ly = packing_.box().ly;
-  // Stored positions lie in [0, L) and a trial moves less than L, so one conditional shift wraps
-  // it, with the same result as Packing's general wrap (floor of a division per coordinate).
-  auto wrap = [](double x, double l) {
-    if (x < 0) {
-      x += l;
-      if (x >= l) x = 0;  // −tiny + l rounds to l
-    } else if (x >= l) {
-      x -= l;
-    }
-    return x;
-  };
-  auto minimumImage = [](double d, double l) { return d > l / 2 ? d - l : (d < -l / 2 ? d + l : d); };
+  const double hx = lx / 2, hy = ly / 2;
   for (std::size_t trial = 0; trial < n_mobile; ++trial) {
     if (!built_ || 2 * max_displacement_ + reach >= skin_) buildNeighbours(step);
     // 53-bit uniform × n keeps the choice unbiased to far below anything measurable.
@@ -132,13 +143,13 @@ SweepCount MonteCarlo::sweepDeferringCells(Random& random, double step, double t
     if (thermal && d.z() > 0 && !(random.uniform() < std::exp(-d.z() / (temperature * sigma_)))) continue;
     const auto mobile = static_cast<std::size_t>(id - static_cast<int>(first));
     if (overlapsNeighbour(mobile, p)) continue;
-    p.x() = wrap(p.x(), lx);
-    p.y() = wrap(p.y(), ly);
+    p.x() = wrapNear(p.x(), lx);
+    p.y() = wrapNear(p.y(), ly);
     packing_.setWrappedPosition(id, p);
     cells_stale_ = true;  // the cell list is brought up to date before anything reads it
     ++count.accepted;
     const Vec3& reference = reference_[mobile];
-    const double mx = minimumImage(p.x() - reference.x(), lx), my = minimumImage(p.y() - reference.y(), ly);
+    const double mx = nearestImage(p.x() - reference.x(), lx, hx), my = nearestImage(p.y() - reference.y(), ly, hy);
     const double mz = p.z() - reference.z();
     const double moved2 = mx * mx + my * my + mz * mz;
     if (moved2 > max_displacement2_) {
