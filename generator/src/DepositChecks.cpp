@@ -37,10 +37,12 @@ double sphereSlabVolume(double zc, double r, double a, double b) {
 
 }  // namespace
 
-bool InvariantReport::ok() const {
-  return non_finite == 0 && outside_box == 0 && below_floor == 0 && supports_not_touching == 0 && unstable_marked == 0 &&
-         failed_stability == 0 && overlapping_pairs == 0;
+bool InvariantReport::geometryOk() const {
+  return non_finite == 0 && outside_box == 0 && below_floor == 0 && supports_not_touching == 0 && failed_stability == 0 &&
+         overlapping_pairs == 0;
 }
+
+bool InvariantReport::ok() const { return geometryOk() && unstable_marked == 0; }
 
 InvariantReport checkInvariants(const v1::Configuration& c, double tolerance) {
   InvariantReport r;

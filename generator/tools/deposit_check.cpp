@@ -77,14 +77,11 @@ int main(int argc, char** argv) {
         const double vmax = volumes.empty() ? 0 : *std::max_element(volumes.begin(), volumes.end());
         const auto n = static_cast<std::size_t>(c.positions_size() / 3);
         const bool shaken = c.generation().kind() == arches::v1::GENERATION_KIND_SHAKEN;
-        // Everything but the unstabilised count must hold for every kind of output.
-        arches::generator::InvariantReport geometric = inv;
-        geometric.unstable_marked = 0;
         std::printf("file=%s run=%s n=%d base=%d top=%.3f\n", file.c_str(), c.run_id().c_str(), c.positions_size() / 3,
                     c.base_positions_size() / 3, top);
         std::printf("  invariants: %s max_overlap=%.3g max_support_gap=%.3g overlapping=%zu not_touching=%zu "
                     "failed_stability=%zu unstable=%zu floor=%zu outside_box=%zu nonfinite=%zu\n",
-                    geometric.ok() ? "OK" : "FAIL", inv.max_overlap, inv.max_support_gap, inv.overlapping_pairs,
+                    inv.geometryOk() ? "OK" : "FAIL", inv.max_overlap, inv.max_support_gap, inv.overlapping_pairs,
                     inv.supports_not_touching, inv.failed_stability, inv.unstable_marked, inv.floor_supported,
                     inv.outside_box, inv.non_finite);
         std::printf("  alpha: p0=%zu p1=%zu p2=%zu p3=%zu  Z=%.6f\n", ms.count[0], ms.count[1], ms.count[2], ms.count[3], ms.meanZ());
@@ -93,7 +90,7 @@ int main(int argc, char** argv) {
                     volumes.size(), mode, vmax, above, spike,
                     volumes.empty() ? 0.0 : 100.0 * static_cast<double>(spike) / static_cast<double>(volumes.size()));
         const bool passed =
-            geometric.ok() && above == 0 &&
+            inv.geometryOk() && above == 0 &&
             (shaken ? static_cast<double>(inv.unstable_marked) <= max_unstable_fraction * static_cast<double>(n)
                     : inv.unstable_marked == 0 && ms.count[0] == n);
         std::printf("  expects: %s -> %s\n",

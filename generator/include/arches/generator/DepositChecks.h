@@ -22,7 +22,9 @@ struct InvariantReport {
   std::size_t floor_supported = 0;   // spheres recorded as resting on the floor
   std::size_t failed_stability = 0;  // three supports whose forces are not all >= 0 (or rank < 3)
   std::size_t overlapping_pairs = 0; // pairs closer than σ − tolerance
-  bool ok() const;
+  // Everything but the unstabilised count (a shaken packing may hold "a few", the paper says).
+  bool geometryOk() const;
+  bool ok() const;  // geometryOk() and no sphere marked unstable
 };
 
 // tolerance: as a fraction of σ.
