@@ -95,8 +95,8 @@ Vec3 DropAndRoll::randomHorizontal() {
   return {std::cos(angle), std::sin(angle), 0.0};
 }
 
-Vec3 DropAndRoll::snap(Vec3 p, std::span<const Contact> constraints) const {
-  // Gauss–Newton on |p − qⱼ| = σ (and z = σ/2): ≤ 3 rows, a correction of rounding size, so two
+Vec3 DropAndRoll::snap(Vec3 p, std::span<const Contact> constraints, std::span<const double> distance) const {
+  // Gauss–Newton on |p − qⱼ| = dⱼ (and z = σ/2): ≤ 3 rows, a correction of rounding size, so two
   // minimum-norm steps reach machine precision. Fixed maximum sizes keep it off the heap.
   constexpr int kMaxRows = 4;
   const auto m = static_cast<Eigen::Index>(constraints.size());
@@ -114,7 +114,7 @@ Vec3 DropAndRoll::snap(Vec3 p, std::span<const Contact> constraints) const {
         const Vec3 d = p - c.position;
         const double r = d.norm();
         jac.row(j) = (d / r).transpose();
-        res[j] = r - sigma_;
+        res[j] = r - (distance.empty() ? sigma_ : distance[static_cast<std::size_t>(j)]);
       }
     }
     // Already exact: the step would be zero, and so would every later one.
@@ -182,7 +182,7 @@ DropAndRoll::Segment DropAndRoll::roll(int self, const Vec3& p, std::span<const 
     // On top of a (no downhill direction): a random horizontal nudge that leaves the other contacts.
     Vec3 nudge = randomHorizontal();
     for (int attempt = 0; attempt < 64 && !other_normals_ok(nudge); ++attempt) nudge = randomHorizontal();
-    path = rollOnOne(p, a.position, sigma_, nudge, tolerance_);
+    path = rollOnOne(p, a.position, (p - a.position).norm(), nudge, tolerance_);
   } else {
     const Contact& b = contacts[static_cast<std::size_t>(rolling_on[1])];
     // The direction along the circle only needs choosing exactly at its top (no downhill side).
@@ -209,19 +209,8 @@ DropAndRoll::Segment DropAndRoll::roll(int self, const Vec3& p, std::span<const 
   int best_id = kNoHit;
   Vec3 best_q = Vec3::Zero();
   const double grazing = tolerance_ / path.radius;  // path length ≈ 0, as an angle on this circle
-  // The circle is the exact locus at σ from the spheres rolled on, so its start point can lie up
-  // to ~σ/ρ tolerances away from p (p is within a tolerance of each, not exactly on the circle):
-  // on a small circle that can put the start point inside a neighbour that is no contact at p.
-  // Such a neighbour, if the path heads into it, is met at once (the snap below then places the
-  // sphere at σ from all three); its next down-crossing would otherwise be almost a turn away and
-  // the roll would pass through it.
-  const Vec3 circle_start = path.point(0);
   auto consider = [&](int id, const Vec3& q) {
-    double phi = id == kFloor ? circleHeightEntry(path, sigma_ / 2) : circleEntry(path, q, sigma_);
-    if (id != kFloor && !touching(id)) {
-      const Vec3 w = circle_start - q;
-      if (w.squaredNorm() < sigma_ * sigma_ && w.dot(path.e2) < 0) phi = 0;
-    }
+    const double phi = id == kFloor ? circleHeightEntry(path, sigma_ / 2) : circleEntry(path, q, sigma_);
     if (phi == kNoEvent) return;
     if (phi <= grazing && touching(id)) return;
     if (phi < best || (phi == best && best_id != kNoHit && id < best_id)) best = phi, best_id = id, best_q = q;
@@ -265,14 +254,21 @@ DropAndRoll::Segment DropAndRoll::roll(int self, const Vec3& p, std::span<const 
   if (path.centre.z() - path.radius - sigma_ / 2 <= tolerance_) consider(kFloor, Vec3::Zero());
 
   Segment seg{path.point(best), path.radius * best, best_id, best_q};
+  // The snap removes rounding only: the spheres rolled on stay at the distances the path kept,
+  // a new contact comes to exactly σ.
   std::array<Contact, 3> constraints;
+  std::array<double, 3> distance{};
   std::size_t m = 0;
-  for (int k : rolling_on) constraints[m++] = contacts[static_cast<std::size_t>(k)];
+  for (int k : rolling_on) {
+    constraints[m] = contacts[static_cast<std::size_t>(k)];
+    distance[m++] = (p - contacts[static_cast<std::size_t>(k)].position).norm();
+  }
   if (best_id != kNoHit) {
-    constraints[m++] = {best_id, best_q, Vec3::UnitZ()};
-    seg.end = snap(seg.end, std::span<const Contact>(constraints.data(), m));
+    constraints[m] = {best_id, best_q, Vec3::UnitZ()};
+    distance[m++] = sigma_;
+    seg.end = snap(seg.end, std::span<const Contact>(constraints.data(), m), std::span<const double>(distance.data(), m));
   } else if (rolling_on.size() == 2) {
-    seg.end = snap(seg.end, std::span<const Contact>(constraints.data(), m));
+    seg.end = snap(seg.end, std::span<const Contact>(constraints.data(), m), std::span<const double>(distance.data(), m));
   }
   return seg;
 }
@@ -283,6 +279,7 @@ TurnResult DropAndRoll::move(int id, double budget) {
   if (!(budget > 0)) throw std::invalid_argument("drop and roll: path budget " + std::to_string(budget) + " must be positive");
   TurnResult result;
   Vec3 p = packing_.position(id);
+  result.start = p;
   double remaining = budget;
   const std::vector<Contact>& contacts = contacts_;
   const SupportForces& forces = forces_;

@@ -45,10 +45,10 @@ double circleHeightEntry(const CirclePath& path, double height) {
   return firstDownCrossing(path.centre.z() - height, path.radius * std::hypot(u, v), std::atan2(v, u));
 }
 
-CirclePath rollOnOne(const Vec3& p, const Vec3& a, double sigma, const Vec3& nudge, double on_top_distance) {
+CirclePath rollOnOne(const Vec3& p, const Vec3& a, double radius, const Vec3& nudge, double on_top_distance) {
   CirclePath path;
   path.centre = a;
-  path.radius = sigma;
+  path.radius = radius;
   Vec3 h(p.x() - a.x(), p.y() - a.y(), 0.0);
   const double hn = h.norm();
   if (hn > on_top_distance) h /= hn;
@@ -67,32 +67,37 @@ std::optional<CirclePath> rollOnTwo(const Vec3& p, const Vec3& a, const Vec3& b,
   const double d = ab.norm();
   if (!(d > 0) || !(d < 2 * sigma)) return std::nullopt;
   const Vec3 u = ab / d;
-  const double half = d / 2;
+  // The circle through p about the axis ab, not the circle of points at exactly σ from both: p
+  // is only within a tolerance of σ from each, and the exact circle lies ~σ/ρ tolerances from it
+  // (0.01σ-radius circles occur), so starting there would move the sphere that far before the
+  // path begins, into whatever touches it. Rotating about the axis keeps both distances as they
+  // are.
+  const double t = (p - a).dot(u);  // axial position of p from a (d/2 when p is at σ from both)
   CirclePath path;
-  path.centre = a + ab / 2;
-  path.radius = std::sqrt(std::max(0.0, sigma * sigma - half * half));
-  if (!(path.radius > 0)) return std::nullopt;
-  // Start point projected onto the circle's plane (the snap keeps |p − m| = ρ up to rounding).
+  path.centre = a + t * u;
   Vec3 r = p - path.centre;
   r -= r.dot(u) * u;
   const double rn = r.norm();
   if (!(rn > 0)) return std::nullopt;
+  path.radius = rn;
   path.e1 = r / rn;
-  Vec3 t = u.cross(path.e1);
-  if (t.z() > 0 || (t.z() == 0 && nudge_sign < 0)) t = -t;
-  path.e2 = t;
+  Vec3 tangent = u.cross(path.e1);
+  if (tangent.z() > 0 || (tangent.z() == 0 && nudge_sign < 0)) tangent = -tangent;
+  path.e2 = tangent;
   const double ez1 = path.e1.z(), ez2 = path.e2.z();
   // A vertical axis makes the circle horizontal: nothing to roll down.
   if (!(std::hypot(ez1, ez2) > 0)) return std::nullopt;
   double lowest = std::fmod(std::atan2(ez2, ez1) + kTwoPi / 2, kTwoPi);
   if (lowest < 0) lowest += kTwoPi;
-  // Normal forces vanish where ρ u_z ± (|ab|/2) (r_z/ρ) = 0 (ẑ then lies in the plane of one
-  // normal and the tangent); each is A + B cos(φ − φ*) and starts positive, so its first
-  // down-crossing after orienting it positive at φ = 0 is the release.
+  // With w(φ) the unit radial direction, balancing ẑ in the plane of u and w gives forces
+  // f_a ∝ ρ u_z + (d − t) w_z and f_b ∝ t w_z − ρ u_z (ẑ then lies in the plane of one normal
+  // and the tangent when one vanishes); each is A + B cos(φ − φ*) with w_z = |(e1z, e2z)| cos(φ − φ*)
+  // and starts positive, so its first down-crossing after orienting it positive at φ = 0 is the
+  // release.
   double release = kNoEvent;
-  for (double sign : {1.0, -1.0}) {
+  for (const double lever : {d - t, -t}) {
     double A = path.radius * u.z();
-    double B = sign * half * std::hypot(ez1, ez2);
+    double B = lever * std::hypot(ez1, ez2);
     const double phi_star = std::atan2(ez2, ez1);
     const double at_start = A + B * std::cos(phi_star);
     if (at_start < 0) A = -A, B = -B;

@@ -12,6 +12,24 @@
 #include "arches/generator/Checkpoint.h"
 #include "arches/generator/Shaking.h"
 
+namespace {
+
+// Only the mover changes during a turn, so its start and the others' present positions are the
+// state the turn began from: enough to replay it with a bare DropAndRoll.
+void dumpNeighbourhood(const arches::generator::Packing& packing, int id, const arches::generator::Vec3& start) {
+  std::printf("  mover start {%.17g, %.17g, %.17g}\n  neighbours {\n", start.x(), start.y(), start.z());
+  for (std::size_t j = 0; j < packing.size(); ++j) {
+    const int other = static_cast<int>(j);
+    if (other == id) continue;
+    const arches::generator::Vec3 q = packing.imageNear(packing.position(other), start);
+    if ((q - start).norm() > 3 * packing.sigma()) continue;
+    std::printf("      {%.17g, %.17g, %.17g},  // id %d\n", q.x(), q.y(), q.z(), other);
+  }
+  std::printf("  }\n");
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace arches::generator;
   CLI::App app{"arches-cycle-check: replay one shaking cycle from a checkpoint, checking every turn for overlaps"};
@@ -30,6 +48,10 @@ int main(int argc, char** argv) {
   app.add_option("--run-id", p.run_id, "the run's id");
   app.add_option("--replay", cycles_to_run, "cycles to replay after the checkpoint")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--tolerance", tolerance, "overlap tolerance as a fraction of σ")->capture_default_str();
+  bool dump = false;
+  app.add_flag("--dump", dump,
+               "print each overlapping turn's start and every sphere within 3σ of it (nearest images), as C++ "
+               "initialisers for a regression test");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -62,6 +84,7 @@ int main(int argc, char** argv) {
                       static_cast<unsigned long long>(cycle), turn, id, p0.z(), (sigma - d) / sigma, other,
                       packing.position(other).z(), static_cast<int>(result.status), result.segments, result.degenerate, result.path_length,
                       s[0], s[1], s[2]);
+          if (dump) dumpNeighbourhood(packing, id, result.start);
         }
       });
       std::printf("cycle %llu: %zu turns checked\n", static_cast<unsigned long long>(cycle), turn);

@@ -57,6 +57,7 @@ struct TurnResult {
   // Segments that met a degenerate active set (rank-deficient triple, or a pair with a vertical
   // axis or 2σ apart) and rolled on the strongest supports instead: counted to show they are rare.
   int degenerate = 0;
+  Vec3 start = Vec3::Zero();  // the centre at the start of the turn (for tracing a turn back)
 };
 
 class DropAndRoll {
@@ -89,8 +90,9 @@ class DropAndRoll {
   Segment fall(int self, const Vec3& p, std::span<const Contact> contacts, double budget) const;
   Segment roll(int self, const Vec3& p, std::span<const Contact> contacts, std::span<const int> rolling_on,
                const SupportForces& forces, double budget, int& degenerate);
-  // Moves p so that it sits at exactly σ from every listed sphere (z = σ/2 for the floor); at most 4.
-  Vec3 snap(Vec3 p, std::span<const Contact> constraints) const;
+  // Moves p so that it sits at distance[j] from each listed sphere (σ where `distance` is
+  // empty; z = σ/2 for the floor); at most 4 constraints.
+  Vec3 snap(Vec3 p, std::span<const Contact> constraints, std::span<const double> distance = {}) const;
   SupportIds supportsFrom(std::span<const Contact> contacts, const SupportForces& forces) const;
   Vec3 randomHorizontal();
 

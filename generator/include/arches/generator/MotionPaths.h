@@ -42,14 +42,15 @@ double circleEntry(const CirclePath& path, const Vec3& q, double sigma);
 // First φ at which the path's centre height comes down to `height` (the floor at z = σ/2).
 double circleHeightEntry(const CirclePath& path, double height);
 
-// Roll on one sphere a from p (|p − a| = σ): the vertical great circle, ending at a's equator.
+// Roll on one sphere a from p, at distance `radius` from a (the present |p − a|, within a
+// tolerance of σ, so the path starts at p): the vertical great circle, ending at a's equator.
 // `nudge` is the horizontal direction used when p sits exactly on top of a (horizontal
 // offset below `on_top_distance`), where the downhill direction is undefined.
-CirclePath rollOnOne(const Vec3& p, const Vec3& a, double sigma, const Vec3& nudge, double on_top_distance);
+CirclePath rollOnOne(const Vec3& p, const Vec3& a, double radius, const Vec3& nudge, double on_top_distance);
 
-// Roll on two spheres a, b from p (touching both): the circle of centres at σ from both, in
-// the direction in which z decreases, ending where either normal force reaches zero or at the
-// lowest point. `nudge_sign` (±1) picks the direction when p is exactly at the top of the
+// Roll on two spheres a, b from p (touching both): the circle through p about the axis ab,
+// which keeps p's distances to both (each within a tolerance of σ), in the direction in which z
+// decreases, ending where either normal force reaches zero or at the lowest point. `nudge_sign` (±1) picks the direction when p is exactly at the top of the
 // circle. Returns nullopt if the circle is horizontal (no descent along it) or degenerate
 // (|b − a| >= 2σ or a == b).
 std::optional<CirclePath> rollOnTwo(const Vec3& p, const Vec3& a, const Vec3& b, double sigma, double nudge_sign);
