@@ -41,14 +41,16 @@ struct Preset {
   int mc_sweeps;
   double path_budget;
 };
-// Calibrated at N = 2200 in the 6σ × 6σ box, seed 1 (docs/shaking.md, scripts/calibrate-shaking.sh):
-// steady φ = 0.5594, 0.5813, 0.5957 and ⟨Z⟩ = 4.53, 4.55, 4.65. Below A ≈ 0.03 the amplitude
-// barely moves φ, so the denser states take their compaction from longer compressions; the
-// loosest needs only 250 sweeps (500 at A = 0.11 gave the same φ at twice the compression cost).
+// Calibrated at N = 2200 in the 6σ × 6σ box, seed 1, on the long-run steady state
+// (docs/shaking.md: short scans, then 3 000–10 500-cycle runs, because the two dense states
+// keep compacting for ~1 500 cycles). Below A ≈ 0.03 the amplitude barely moves φ, so the
+// denser states take their compaction from longer compressions; each amplitude is half the
+// one before. The loosest needs only 150 sweeps (A = 0.08 with 250 gave the same φ at 1.3× the
+// cost of a cycle: more turns in the drop and roll).
 constexpr Preset kPresets[] = {
-    {"phi0.560", 0.08, 250, 0.5},
-    {"phi0.580", 0.025, 750, 0.5},
-    {"phi0.595", 0.012, 1000, 0.5},
+    {"phi0.560", 0.05, 150, 0.5},
+    {"phi0.580", 0.025, 650, 0.5},
+    {"phi0.595", 0.012, 900, 0.5},
 };
 
 }  // namespace
