@@ -46,8 +46,13 @@ int main(int argc, char** argv) {
   app.add_option("--equilibrate", p.equilibrate, "the run's equilibration cycles")->capture_default_str();
   app.add_option("--sample-every", p.sample_every, "the run's sampling interval")->capture_default_str();
   app.add_option("--run-id", p.run_id, "the run's id");
+  double amplitude = 0, delta = 0;
+  int mc_sweeps = -1;
+  auto* amplitude_option = app.add_option("--amplitude", amplitude, "the run's amplitude A (overrides the preset)");
+  auto* sweeps_option = app.add_option("--mc-sweeps", mc_sweeps, "the run's compression sweeps (overrides the preset)");
+  auto* delta_option = app.add_option("--delta", delta, "the run's drop-and-roll path budget δ in σ (overrides the preset)");
   app.add_option("--replay", cycles_to_run, "cycles to replay after the checkpoint")->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_option("--tolerance", tolerance, "overlap tolerance as a fraction of σ")->capture_default_str();
+  app.add_option("--tolerance", tolerance, "overlap tolerance as a fraction of σ")->capture_default_str()->check(CLI::Range(0.0, 0.5));
   bool dump = false;
   app.add_flag("--dump", dump,
                "print each overlapping turn's start and every sphere within 3σ of it (nearest images), as C++ "
@@ -60,6 +65,9 @@ int main(int argc, char** argv) {
   std::size_t overlaps = 0;
   try {
     if (!preset.empty()) applyPreset(preset, p);
+    if (*amplitude_option) p.amplitude = amplitude;
+    if (*sweeps_option) p.compression.sweeps = mc_sweeps;
+    if (*delta_option) p.settle.path_budget = delta;
     const ShakingState state = loadCheckpoint(checkpoint);
     p.cycles = state.cycle + static_cast<std::uint64_t>(cycles_to_run) - std::min(state.cycle, p.equilibrate);
     ShakingRun run(p, state);

@@ -9,9 +9,10 @@ arches_add_test(shaking_tests SOURCES Shaking_TEST.cpp LIBS arches_generator)
 # The executable itself (exit codes, files, determinism across processes).
 if(TARGET arches-generator)
   arches_add_test(generator_cli_tests SOURCES GeneratorCli_TEST.cpp LIBS arches_schema)
-  add_dependencies(generator_cli_tests arches-generator arches-deposit-check)
+  add_dependencies(generator_cli_tests arches-generator arches-deposit-check arches-cycle-check)
   target_compile_definitions(generator_cli_tests PRIVATE ARCHES_GENERATOR_EXE="$<TARGET_FILE:arches-generator>"
-                                                       ARCHES_DEPOSIT_CHECK_EXE="$<TARGET_FILE:arches-deposit-check>")
+                                                       ARCHES_DEPOSIT_CHECK_EXE="$<TARGET_FILE:arches-deposit-check>"
+                                                       ARCHES_CYCLE_CHECK_EXE="$<TARGET_FILE:arches-cycle-check>")
 endif()
 
 # Drop-and-roll variants (docs/shaking-variants.md), off by default.

@@ -56,13 +56,14 @@ TEST(GeneratorCli, ExitCodes) {
 }
 
 namespace {
-int runCheck(const std::string& args, std::string* output = nullptr) {
+int runTool(const char* exe, const std::string& args, std::string* output = nullptr) {
   const std::string log = temp("check.log");
-  const std::string command = std::string(ARCHES_DEPOSIT_CHECK_EXE) + " " + args + " >" + log + " 2>&1";
+  const std::string command = std::string(exe) + " " + args + " >" + log + " 2>&1";
   const int status = std::system(command.c_str());
   if (output) *output = slurp(log);
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
+int runCheck(const std::string& args, std::string* output = nullptr) { return runTool(ARCHES_DEPOSIT_CHECK_EXE, args, output); }
 }  // namespace
 
 // The check's verdict follows the generation kind: shaken output has mutual supports, which a
@@ -87,4 +88,25 @@ TEST(DepositCheckCli, JudgesEachConfigurationByItsKind) {
   EXPECT_NE(out.find("expects: sequential"), std::string::npos) << out;
   EXPECT_NE(out.find("verdict: FAIL"), std::string::npos) << out;
   EXPECT_EQ(runCheck("--max-unstable-fraction 2 " + shaken), 2);  // out of range
+}
+
+// arches-cycle-check replays the cycles after a checkpoint with the run's own parameters and
+// checks every turn; it refuses a checkpoint of other parameters and bad arguments (exit 2).
+TEST(CycleCheckCli, ReplaysTheCyclesAfterACheckpoint) {
+  const std::string out_pb = temp("cyc.pb"), ckpt = temp("cyc.ckpt");
+  std::remove(ckpt.c_str());
+  const std::string run_options = "--n 150 --lx 4 --ly 4 --amplitude 0.1 --mc-sweeps 20 --sample-every 1";
+  ASSERT_EQ(run("shake " + run_options + " --cycles 2 --checkpoint " + ckpt + " --checkpoint-every 2 --output " + out_pb), 0);
+  std::string out;
+  const std::string check = "--checkpoint " + ckpt + " --n 150 --lx 4 --ly 4 --sample-every 1";
+  // The replay is built from the options, and the checkpoint refuses other parameters, naming
+  // them: here the sweeps left at their default.
+  EXPECT_EQ(runTool(ARCHES_CYCLE_CHECK_EXE, check, &out), 2) << out;
+  EXPECT_NE(out.find("other parameters: mc_sweeps=500 (checkpoint: 20)"), std::string::npos) << out;
+  EXPECT_EQ(runTool(ARCHES_CYCLE_CHECK_EXE, check + " --amplitude 0.1 --mc-sweeps 20 --replay 2 --dump", &out), 0) << out;
+  EXPECT_NE(out.find("cycle 3: "), std::string::npos) << out;
+  EXPECT_NE(out.find("cycle 4: "), std::string::npos) << out;
+  EXPECT_NE(out.find("overlapping turns: 0"), std::string::npos) << out;
+  EXPECT_EQ(runTool(ARCHES_CYCLE_CHECK_EXE, "--checkpoint " + temp("missing.ckpt")), 2);
+  EXPECT_EQ(runTool(ARCHES_CYCLE_CHECK_EXE, check + " --amplitude 0.1 --mc-sweeps 20 --tolerance 2"), 2);
 }
