@@ -32,6 +32,14 @@ int serve(store::StoreOptions options) {
   return 0;
 }
 
+// How a producer's stream ended, for its one-line report.
+std::string outcome(const transport::ProducerSummary& summary) {
+  if (summary.interrupted)
+    return std::string(", INTERRUPTED: end not announced, the analysis stays incomplete") +
+           (summary.confirmed ? " (every item sent is stored)" : " (some items sent are not confirmed stored)");
+  return summary.complete ? ", complete" : ", NOT confirmed by the store";
+}
+
 struct ReplayArgs {
   std::string db = "data/arches.db";
   std::string cycles;
@@ -69,8 +77,7 @@ int replay(ReplayArgs& args) {
   const transport::ProducerSummary summary = producer.finish();
   if (summary.items == 0) spdlog::warn("[replay] the selection matched no configuration");
   std::cout << "replay " << p.stream_id << ": " << summary.items << " configurations, analysis_id "
-            << summary.analysis_id << (summary.complete ? ", complete" : ", NOT confirmed by the store") << ", "
-            << summary.resent << " re-sent\n";
+            << summary.analysis_id << outcome(summary) << ", " << summary.resent << " re-sent\n";
   return summary.complete ? 0 : 3;
 }
 
@@ -109,8 +116,7 @@ int feed(FeedArgs& args) {
   }
   const transport::ProducerSummary summary = producer.finish();
   std::cout << "feed " << p.stream_id << ": " << summary.items << " configurations, analysis_id "
-            << summary.analysis_id << (summary.complete ? ", complete" : ", NOT confirmed by the store") << ", "
-            << summary.resent << " re-sent\n";
+            << summary.analysis_id << outcome(summary) << ", " << summary.resent << " re-sent\n";
   return summary.complete ? 0 : 3;
 }
 

@@ -136,7 +136,9 @@ int runShakingCommand(ShakingCommand* command) {
     // Sampled configurations go to the file and, with --stream, to the pipeline (same sink as the
     // sequential deposit's).
     std::unique_ptr<stream::StreamSink> streamer;
-    if (c.stream.enabled()) streamer = std::make_unique<stream::StreamSink>(c.stream, p.run_id.empty() ? defaultRunId(p) : p.run_id);
+    if (c.stream.enabled())
+      streamer = std::make_unique<stream::StreamSink>(c.stream, p.run_id.empty() ? defaultRunId(p) : p.run_id,
+                                                      run->samplesEmitted(), c.output);
     callbacks.sink = [&](const v1::Configuration& config) {
       files->write(config);
       if (streamer) (*streamer)(config);

@@ -3,9 +3,13 @@
 
 #include <chrono>
 #include <cstdlib>
+#include <map>
+#include <set>
+#include <vector>
 
 #include <spdlog/spdlog.h>
 
+#include "arches/schema/ConfigurationIO.h"
 #include "arches/transport/RequestSpec.h"
 #include "arches/transport/ShutdownSignal.h"
 
@@ -25,8 +29,30 @@ void addStreamOptions(CLI::App& command, StreamOptions& options) {
       ->capture_default_str();
 }
 
-StreamSink::StreamSink(const StreamOptions& options, const std::string& stream_id)
-    : options_(options), stream_id_(stream_id) {
+namespace {
+
+// Configurations with the given sequences, read back from the run's own file (frames before the
+// checkpoint's length are never rewritten, so reading them while the run appends is safe).
+std::map<std::uint64_t, std::string> readBack(const std::string& path, const std::vector<std::uint64_t>& wanted) {
+  std::map<std::uint64_t, std::string> found;
+  const std::set<std::uint64_t> missing(wanted.begin(), wanted.end());
+  try {
+    schema::DelimitedReader reader(path);
+    v1::Configuration config;
+    while (found.size() < missing.size() && reader.next(config))
+      if (missing.count(config.sequence())) found.emplace(config.sequence(), config.SerializeAsString());
+  } catch (const std::exception& e) {
+    spdlog::warn("stream: reading back {} for the store: {}", path, e.what());
+  }
+  return found;
+}
+
+}  // namespace
+
+StreamSink::StreamSink(const StreamOptions& options, const std::string& stream_id, std::uint64_t first_item,
+                       std::string file)
+    : options_(options), stream_id_(stream_id), first_item_(first_item), file_(std::move(file)),
+      next_sequence_(first_item) {
   (void)transport::parseRequestSpec(options_.request);  // fail now on a bad list
   transport::ShutdownSignal::install();
   std::promise<void> ready;
@@ -52,6 +78,12 @@ StreamSink::~StreamSink() {
 }
 
 void StreamSink::operator()(const v1::Configuration& config) {
+  // The producer numbers items consecutively from first_item; the store relies on item ==
+  // sequence within a run.
+  if (config.sequence() != next_sequence_)
+    throw std::logic_error("stream " + stream_id_ + ": configuration " + std::to_string(config.sequence()) +
+                           " would go out as item " + std::to_string(next_sequence_));
+  ++next_sequence_;
   std::string bytes = config.SerializeAsString();
   std::unique_lock lock(mutex_);
   changed_.wait(lock, [&] { return queue_.size() < options_.queue || failed_; });
@@ -83,6 +115,8 @@ void StreamSink::loop(std::promise<void>& ready) {
     p.request = transport::parseRequestSpec(options_.request);
     p.producer_name = "arches-generator";
     p.completion_timeout = milliseconds(static_cast<std::int64_t>(options_.timeout_s * 1000));
+    p.first_item = first_item_;
+    if (!file_.empty()) p.recover = [path = file_](const std::vector<std::uint64_t>& items) { return readBack(path, items); };
     producer = std::make_unique<transport::Producer>(context, p);
     spdlog::info("streaming run {} to workers on {} (store control {})", stream_id_, p.work_endpoint,
                  p.control_endpoint);
@@ -122,10 +156,16 @@ void StreamSink::loop(std::promise<void>& ready) {
   }
   summary_ = producer->finish();
   if (transport::ShutdownSignal::requested()) {
-    // The simulation cannot be interrupted mid-cycle; the stream is closed, so end here.
-    spdlog::warn("signal {}: stream {} closed after {} configurations ({}); exiting",
+    // The simulation cannot be interrupted mid-cycle and the stream is done with, so end here.
+    std::size_t unsent = 0;
+    {
+      std::lock_guard lock(mutex_);
+      unsent = queue_.size();
+    }
+    spdlog::warn("signal {}: stream {} stopped after {} configurations ({}; {} more written but not sent), its end "
+                 "not announced; rerun with --checkpoint ... --resume to continue it",
                  transport::ShutdownSignal::signalNumber(), stream_id_, summary_.items,
-                 summary_.complete ? "confirmed by the store" : "not confirmed");
+                 summary_.confirmed ? "all stored" : "some not confirmed stored", unsent);
     producer.reset();
     std::_Exit(128 + transport::ShutdownSignal::signalNumber());
   }

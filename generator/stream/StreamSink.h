@@ -1,8 +1,9 @@
 // Streaming output of arches-generator: a ConfigurationSink that hands each configuration to a
 // background thread owning a transport::Producer (PUSH to analyzer workers, control channel to
 // the store). The simulation never waits on the network except when workers fall behind
-// (bounded queue). On SIGINT/SIGTERM the thread announces the end of the stream with what was
-// produced, waits briefly for the store to confirm, and ends the process.
+// (bounded queue). On SIGINT/SIGTERM the thread waits briefly for the store to confirm what was
+// sent and ends the process without announcing the end: the run's analysis stays incomplete
+// until `--resume` continues the same stream.
 #pragma once
 
 #include <condition_variable>
@@ -36,7 +37,12 @@ void addStreamOptions(CLI::App& command, StreamOptions& options);
 class StreamSink {
  public:
   // Binds the work endpoint now, so a port in use is reported before any simulation.
-  StreamSink(const StreamOptions& options, const std::string& stream_id);
+  // `first_item`: configurations the run emitted before this session (a resumed run), so that
+  // each configuration goes out as item == its sequence.
+  // `file`: where the run writes the same configurations; the store's requests for items of an
+  // earlier session (written there, never delivered) are answered from it.
+  StreamSink(const StreamOptions& options, const std::string& stream_id, std::uint64_t first_item = 0,
+             std::string file = {});
   ~StreamSink();
   StreamSink(const StreamSink&) = delete;
   StreamSink& operator=(const StreamSink&) = delete;
@@ -50,6 +56,9 @@ class StreamSink {
 
   StreamOptions options_;
   std::string stream_id_;
+  std::uint64_t first_item_;
+  std::string file_;
+  std::uint64_t next_sequence_;  // checked against each configuration's sequence
   std::mutex mutex_;
   std::condition_variable changed_;
   std::deque<std::string> queue_;

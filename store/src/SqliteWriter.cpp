@@ -112,7 +112,12 @@ SqliteWriter::SqliteWriter(Database& db) : db_(db), json_buffers_(2 * kBridgeBlo
       "UPDATE analyses SET producer = COALESCE(NULLIF(?2, ''), producer), "
       "description = COALESCE(NULLIF(?3, ''), description) WHERE analysis_id = ?1");
   set_version_ = db_.prepare("UPDATE analyses SET analyzer_version = ?2 WHERE analysis_id = ?1 AND analyzer_version IS NULL");
-  set_expected_ = db_.prepare("UPDATE analyses SET expected_items = ?2 WHERE analysis_id = ?1");
+  // A larger count is a finished run extended with more cycles: complete again only when the
+  // new items are stored too.
+  set_expected_ = db_.prepare(
+      "UPDATE analyses SET expected_items = ?2, "
+      "completed_at = CASE WHEN expected_items IS NULL OR expected_items = ?2 THEN completed_at ELSE NULL END "
+      "WHERE analysis_id = ?1");
   mark_complete_ = db_.prepare("UPDATE analyses SET completed_at = ?2 WHERE analysis_id = ?1 AND completed_at IS NULL");
   analysis_exists_ = db_.prepare("SELECT 1 FROM analyses WHERE analysis_id = ?1");
   stored_items_ = db_.prepare("SELECT stream_item FROM configuration_results WHERE analysis_id = ?1 ORDER BY stream_item");

@@ -146,10 +146,19 @@ void StoreService::handleControl(const std::string& route, const v1::Envelope& e
       const auto& e = envelope.end();
       if (e.stream_id().empty()) throw RejectedMessage("inconsistent", "StreamEnd with an empty stream_id");
       StreamTracker& t = tracker(e.stream_id(), v1::STREAM_KIND_UNSPECIFIED, {});
-      if (t.expected() && *t.expected() != e.expected_items())
+      if (t.expected() && *t.expected() > e.expected_items())
         throw RejectedMessage("inconsistent", "stream " + e.stream_id() + " announced " +
                                                   std::to_string(e.expected_items()) + " items, earlier " +
                                                   std::to_string(*t.expected()));
+      if (t.expected() && *t.expected() < e.expected_items()) {
+        // A finished run resumed with more cycles (arches-generator shake --resume --cycles):
+        // the stream grows, and its analysis is incomplete until the new items are stored.
+        spdlog::info("[store] stream {} (analysis {}) extended from {} to {} items", e.stream_id(), t.analysisId(),
+                     *t.expected(), e.expected_items());
+        writer_.setExpected(t.analysisId(), e.expected_items());
+        t.completion_recorded = false;
+        completed_.erase(e.stream_id());
+      }
       if (t.stored() > 0 && e.expected_items() < t.contiguous())
         throw RejectedMessage("inconsistent", "stream " + e.stream_id() + " announced " +
                                                   std::to_string(e.expected_items()) + " items but " +

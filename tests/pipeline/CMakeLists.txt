@@ -11,6 +11,7 @@ foreach(test_case
     Failures.test_store_sigkill_and_restart
     Replay.test_replay_twice
     Shutdown.test_sigterm_flushes_what_was_received
+    Resume.test_stopped_killed_resumed_and_extended_run_loses_nothing
     BadInput.test_bad_input_on_every_socket)
   add_test(NAME pipeline.${test_case}
            COMMAND ${ARCHES_PYTHON3} -m unittest -v pipeline_test.${test_case}

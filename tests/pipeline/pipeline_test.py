@@ -258,6 +258,65 @@ class Shutdown(PipelineTest):
         self.assertIn(f"{len(good)} analysed", p.read_log("w1"))
 
 
+class Resume(PipelineTest):
+    """A streamed generator run stopped (SIGINT) or killed (SIGKILL) and resumed with --resume,
+    then extended with more cycles: every configuration of its file ends up stored exactly once,
+    and its analysis is complete only when the run is."""
+
+    def shake(self, name, cycles, *extra):
+        p = self.p
+        return p.spawn(name, [
+            p.generator, "shake", "--n", "150", "--lx", "4", "--ly", "4", "--amplitude", "0.1", "--mc-sweeps", "20",
+            "--drop-max-sweeps", "300", "--cycles", str(cycles), "--sample-every", "2", "--run-id", "resumed",
+            "--checkpoint", "run.ckpt", "--checkpoint-every", "2", "-o", "run.pb", "--stream", self.work,
+            "--store-control", p.control, "--stream-timeout", "60", *extra])
+
+    def analysis(self):
+        return self.p.query("SELECT expected_items, completed_at IS NOT NULL FROM analyses WHERE stream_id = 'resumed'")
+
+    def stored(self):
+        return self.p.query("SELECT COUNT(*) FROM configuration_results")[0][0]
+
+    def assert_file_stored_once(self, count):
+        configs = read_delimited(os.path.join(self.p.dir, "run.pb"))
+        self.assertEqual([c.sequence for c in configs], list(range(count)))
+        rows = self.p.query("SELECT c.sequence, COUNT(*), MIN(r.stream_item) FROM configurations c JOIN "
+                            "configuration_results r ON r.config_id = c.config_id WHERE c.run_id = 'resumed' "
+                            "GROUP BY c.sequence ORDER BY c.sequence")
+        self.assertEqual(rows, [(k, 1, k) for k in range(count)], "each configuration once, as item == sequence")
+
+    def test_stopped_killed_resumed_and_extended_run_loses_nothing(self):
+        p = self.p
+        self.work = p.endpoint("work")
+        store = p.start_store()
+        p.start_worker("w1", self.work)
+        # Stopped by a signal: the end is not announced, so the analysis stays incomplete.
+        first = self.shake("gen1", 600)
+        p.wait_for(lambda: self.stored() >= 10, what="first results stored")
+        self.assertEqual(p.stop(first, signal.SIGINT), 128 + signal.SIGINT, p.read_log("gen1"))
+        self.assertIn("end not announced", p.read_log("gen1"))
+        self.assertEqual(self.analysis(), [(None, 0)], "an interrupted run is not complete")
+        # Killed outright: whatever it had written but not delivered is read back from its file
+        # when the resumed session's store asks for it.
+        second = self.shake("gen2", 600, "--resume")
+        p.wait_for(lambda: self.stored() >= 60, what="the resumed session's results")
+        second.kill()
+        second.wait()
+        self.assertEqual(self.analysis(), [(None, 0)])
+        third = self.shake("gen3", 600, "--resume")
+        self.assertEqual(p.wait(third), 0, p.read_log("gen3"))
+        self.assertEqual(self.analysis(), [(300, 1)])
+        self.assert_file_stored_once(300)
+        # Extended: the stream grows and is complete again once the new items are in.
+        fourth = self.shake("gen4", 640, "--resume")
+        self.assertEqual(p.wait(fourth), 0, p.read_log("gen4"))
+        self.assertEqual(self.analysis(), [(320, 1)])
+        self.assert_file_stored_once(320)
+        self.assertIn("extended from 300 to 320 items", p.read_log("store"))
+        self.assertEqual(p.query("PRAGMA integrity_check"), [("ok",)])
+        p.stop(store)
+
+
 class BadInput(PipelineTest):
     def test_bad_input_on_every_socket(self):
         import zmq

@@ -24,6 +24,7 @@ Producer::Producer(zmq::context_t& context, ProducerOptions options)
   control_.set(zmq::sockopt::rcvhwm, 64);
   bindSocket(work_, options_.work_endpoint);
   connectSocket(control_, options_.control_endpoint);
+  next_item_ = options_.first_item;
   sendStartOrHeartbeat();
 }
 
@@ -79,7 +80,7 @@ void Producer::handleStatus(const v1::StreamStatus& status) {
   // Everything below the watermark is durable in the store: no need to keep it.
   retained_.erase(retained_.begin(), retained_.lower_bound(status.contiguous()));
   for (const std::uint64_t item : status.resend()) {
-    if (retained_.count(item)) resend_queue_[item] = true;
+    if (retained_.count(item) || (item < options_.first_item && options_.recover)) resend_queue_[item] = true;
     else if (item >= next_item_)
       rejections_.record("control", RejectedMessage("inconsistent", "resend of item " + std::to_string(item) +
                                                                         " which was never sent"));
@@ -165,6 +166,28 @@ std::uint64_t Producer::send(std::string configuration_bytes) {
 }
 
 void Producer::sendQueuedResends(Clock::time_point deadline, bool interruptible) {
+  // Earlier sessions' items come back from `recover` in one pass, then go out like the rest.
+  std::vector<std::uint64_t> lost;
+  for (const auto& [item, _] : resend_queue_)
+    if (item < options_.first_item && !retained_.count(item)) lost.push_back(item);
+  if (!lost.empty()) {
+    auto found = options_.recover(lost);
+    std::size_t count = 0;
+    for (const std::uint64_t item : lost) {
+      const auto it = found.find(item);
+      if (it == found.end()) {
+        resend_queue_.erase(item);  // asked again on the store's next request, not in a loop here
+        spdlog::warn("[producer] stream {}: the store misses item {} of an earlier session, which cannot be recovered",
+                     options_.stream_id, item);
+        continue;
+      }
+      retained_.emplace(item, std::move(it->second));
+      ++count;
+    }
+    recovered_ += count;
+    if (count > 0)
+      spdlog::info("[producer] stream {}: {} items of an earlier session recovered for the store", options_.stream_id, count);
+  }
   while (!resend_queue_.empty() && !complete_) {
     const auto it = resend_queue_.begin();
     const auto kept = retained_.find(it->first);
@@ -180,6 +203,7 @@ void Producer::idle(milliseconds wait) {
 }
 
 ProducerSummary Producer::finish() {
+  if (ShutdownSignal::requested()) return finishInterrupted();
   ending_ = true;
   sendStartOrHeartbeat();
   const auto started = Clock::now();
@@ -192,15 +216,40 @@ ProducerSummary Producer::finish() {
     serviceControl(milliseconds(50));
     sendQueuedResends(deadline_for(), false);
   }
-  ProducerSummary summary;
-  summary.items = next_item_;
-  summary.resent = resent_;
-  summary.analysis_id = analysis_id_;
-  summary.complete = complete_;
-  summary.rejected = rejections_.total();
+  ProducerSummary summary = summarise();
   if (!complete_)
     spdlog::warn("[producer] stream {} not confirmed by the store: {} items, {} still unconfirmed",
                  options_.stream_id, next_item_, retained_.size());
+  return summary;
+}
+
+ProducerSummary Producer::finishInterrupted() {
+  // Heartbeats (not the end) keep the store answering with its watermark; resends are served
+  // so that a worker lost meanwhile does not leave a hole below it.
+  const auto deadline = Clock::now() + options_.shutdown_grace;
+  sendStartOrHeartbeat();
+  while (!retained_.empty() && Clock::now() < deadline) {
+    serviceControl(milliseconds(50));
+    sendQueuedResends(deadline, false);
+  }
+  ProducerSummary summary = summarise();
+  summary.interrupted = true;
+  summary.confirmed = retained_.empty();
+  spdlog::warn("[producer] stream {} interrupted after item {}: end not announced, so its analysis stays incomplete; "
+               "{}",
+               options_.stream_id, next_item_, summary.confirmed ? "the store holds every item sent"
+                                                                 : std::to_string(retained_.size()) + " sent items not confirmed stored");
+  return summary;
+}
+
+ProducerSummary Producer::summarise() const {
+  ProducerSummary summary;
+  summary.items = next_item_;
+  summary.resent = resent_;
+  summary.recovered = recovered_;
+  summary.analysis_id = analysis_id_;
+  summary.complete = complete_;
+  summary.rejected = rejections_.total();
   return summary;
 }
 

@@ -7,9 +7,11 @@
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <zmq.hpp>
 
@@ -39,13 +41,27 @@ struct ProducerOptions {
   // shutdown signal it waits at most shutdown_grace.
   std::chrono::milliseconds completion_timeout{std::chrono::minutes(10)};
   std::chrono::milliseconds shutdown_grace{std::chrono::seconds(10)};
+  // Index of the first item this session sends: a resumed generator run continues its stream
+  // at the number of configurations it had already emitted (item == sequence for a run), so
+  // the store keeps what the earlier session stored and takes the new items as new.
+  std::uint64_t first_item = 0;
+  // The bytes of earlier sessions' items (below first_item) that the store asks for again: a
+  // session cut short may have written configurations to its file and checkpoint that never
+  // reached the store. Returns the items it found; unset, such requests are ignored.
+  std::function<std::map<std::uint64_t, std::string>(const std::vector<std::uint64_t>&)> recover;
 };
 
 struct ProducerSummary {
-  std::uint64_t items = 0;         // items in the stream
+  std::uint64_t items = 0;         // items in the stream (including those of earlier sessions)
   std::uint64_t resent = 0;        // items sent again on the store's request
+  std::uint64_t recovered = 0;     // of those, earlier sessions' items (ProducerOptions::recover)
   std::uint64_t analysis_id = 0;   // as reported by the store (0 if it never answered)
   bool complete = false;           // the store confirmed every item stored
+  // A shutdown signal stopped the stream before its end: the end was not announced, so the
+  // analysis stays incomplete (a resumed generator run continues it); `confirmed` says whether
+  // the store had stored every item sent before the producer left.
+  bool interrupted = false;
+  bool confirmed = false;
   std::uint64_t rejected = 0;      // bad frames received on the control channel
 };
 
@@ -65,7 +81,9 @@ class Producer {
   void idle(std::chrono::milliseconds wait);
 
   // Announces the end (expected count) and serves resend requests until the store reports
-  // the stream complete, the timeout passes, or a signal arrives.
+  // the stream complete, the timeout passes, or a signal arrives. After a shutdown signal it
+  // announces nothing: a stream cut short is not complete. It then waits (at most
+  // shutdown_grace) only until the store has stored what was sent.
   ProducerSummary finish();
 
   std::uint64_t sent() const { return next_item_; }
@@ -73,6 +91,8 @@ class Producer {
   std::uint64_t analysisId() const { return analysis_id_; }
 
  private:
+  ProducerSummary finishInterrupted();
+  ProducerSummary summarise() const;
   void sendControl(const v1::Envelope& envelope);
   void sendStartOrHeartbeat();
   void serviceControl(std::chrono::milliseconds wait);
@@ -90,6 +110,7 @@ class Producer {
   std::map<std::uint64_t, bool> resend_queue_;
   std::uint64_t next_item_ = 0;
   std::uint64_t resent_ = 0;
+  std::uint64_t recovered_ = 0;  // earlier sessions' items sent again from `recover`
   std::uint64_t analysis_id_ = 0;
   bool acknowledged_ = false;   // the store has answered at least once
   bool ending_ = false;
