@@ -108,7 +108,7 @@ int feed(FeedArgs& args) {
       v1::Configuration config;
       while (reader.next(config)) {
         schema::validate(config);  // refuse to feed what every worker would reject
-        producer.send(config.SerializeAsString());
+        producer.send(schema::serializeDeterministic(config));
       }
     }
   } catch (const transport::Interrupted& e) {

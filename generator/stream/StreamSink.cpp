@@ -40,7 +40,7 @@ std::map<std::uint64_t, std::string> readBack(const std::string& path, const std
     schema::DelimitedReader reader(path);
     v1::Configuration config;
     while (found.size() < missing.size() && reader.next(config))
-      if (missing.count(config.sequence())) found.emplace(config.sequence(), config.SerializeAsString());
+      if (missing.count(config.sequence())) found.emplace(config.sequence(), schema::serializeDeterministic(config));
   } catch (const std::exception& e) {
     spdlog::warn("stream: reading back {} for the store: {}", path, e.what());
   }
@@ -84,7 +84,8 @@ void StreamSink::operator()(const v1::Configuration& config) {
     throw std::logic_error("stream " + stream_id_ + ": configuration " + std::to_string(config.sequence()) +
                            " would go out as item " + std::to_string(next_sequence_));
   ++next_sequence_;
-  std::string bytes = config.SerializeAsString();
+  // Deterministic, so a configuration regenerated after a resume has the bytes the store holds.
+  std::string bytes = schema::serializeDeterministic(config);
   std::unique_lock lock(mutex_);
   changed_.wait(lock, [&] { return queue_.size() < options_.queue || failed_; });
   if (failed_) throw std::runtime_error("streaming failed: " + failure_);

@@ -80,12 +80,14 @@ int main(int argc, char** argv) {
       run.runCycle(nullptr, [&](int id, const TurnResult& result) {
         ++turn;
         const Vec3& p0 = packing.position(id);
+        bool overlapping = false;  // counted once per turn, printed once per overlapped sphere
         for (std::size_t j = 0; j < packing.size(); ++j) {
           const int other = static_cast<int>(j);
           if (other == id) continue;
           const double d = packing.minimumImage(packing.position(other) - p0).norm();
           if (d >= limit) continue;
-          ++overlaps;
+          if (!overlapping) ++overlaps;
+          overlapping = true;
           const auto& s = run.supports()[static_cast<std::size_t>(id) - packing.baseCount()];
           std::printf("cycle %llu turn %zu: sphere %d (z %.6f) ends %.3g σ inside %d (z %.6f); status %d, %d segments, "
                       "%d degenerate, path %.6g, supports %d %d %d\n",

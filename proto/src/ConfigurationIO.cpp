@@ -118,6 +118,17 @@ std::vector<v1::Configuration> readConfigurations(const std::string& path) {
   return configs;
 }
 
+std::string serializeDeterministic(const google::protobuf::Message& message) {
+  std::string bytes;
+  {
+    google::protobuf::io::StringOutputStream raw(&bytes);
+    google::protobuf::io::CodedOutputStream coded(&raw);
+    coded.SetSerializationDeterministic(true);
+    message.SerializeToCodedStream(&coded);
+  }
+  return bytes;
+}
+
 void writeDelimited(std::ostream& out, const google::protobuf::Message& message) {
   if (!google::protobuf::util::SerializeDelimitedToOstream(message, &out) || !out)
     throw std::runtime_error("failed to write a " + message.GetTypeName() + " message");

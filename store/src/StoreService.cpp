@@ -158,6 +158,7 @@ void StoreService::handleControl(const std::string& route, const v1::Envelope& e
         writer_.setExpected(t.analysisId(), e.expected_items());
         t.completion_recorded = false;
         completed_.erase(e.stream_id());
+        stats_.streams_completed = completed_.size();
       }
       if (t.stored() > 0 && e.expected_items() < t.contiguous())
         throw RejectedMessage("inconsistent", "stream " + e.stream_id() + " announced " +

@@ -19,6 +19,7 @@ struct TurnOutcome {
   double closest = 10;                       // nearest neighbour after the turn (σ = 1)
   arches::generator::TurnResult result;
   std::vector<double> support_distances;    // one per supporting sphere
+  std::vector<double> distance_to;          // to every neighbour, by index, after the turn
 };
 
 // One drop-and-roll turn of `mover` among fixed `neighbours` (6σ box, the shaking stage's
@@ -34,8 +35,10 @@ TurnOutcome replayTurn(const std::vector<Vec3>& neighbours, const Vec3& mover) {
   arches::generator::DropAndRoll engine(packing, cells, options, 1);
   TurnOutcome out;
   out.result = engine.move(id, 0.5);
-  for (int j = 0; j < id; ++j)
-    out.closest = std::min(out.closest, packing.minimumImage(packing.position(j) - packing.position(id)).norm());
+  for (int j = 0; j < id; ++j) {
+    out.distance_to.push_back(packing.minimumImage(packing.position(j) - packing.position(id)).norm());
+    out.closest = std::min(out.closest, out.distance_to.back());
+  }
   for (int s : out.result.supports)
     if (s >= 0) out.support_distances.push_back(packing.minimumImage(packing.position(s) - packing.position(id)).norm());
   return out;
@@ -88,13 +91,13 @@ TEST(DropAndRollRegression, RollOnASmallCircleDoesNotPassThroughANeighbourAtItsS
 
 TEST(DropAndRollRegression, RollOnATinyCircleStartsAtTheSphereAndPressesIntoNothing) {
   // Packing id 532 at the start of turn 5987 of cycle 80 of `arches-generator shake --preset
-  // phi0.595 --cycles 200 --sample-every 1` (seed 1), every sphere within 2σ, dumped with
-  // `arches-cycle-check --dump`. It touches 533, 535, 541 (gap 9.8e-10σ) and 549, and rolls on
+  // phi0.595 --cycles 200 --sample-every 1` (seed 1): of the spheres `arches-cycle-check --dump`
+  // printed (within 3σ), those within 2σ (ids of the run in the comments). It touches 533, 535, 541 (gap 9.8e-10σ) and 549, and rolls on
   // 535 and 541, whose normals are 173° apart (circle radius ≈ 0.06σ). Starting on the exact
   // circle put it 4.4e-9σ inside 533 (a touching sphere it was not rolling on); that overlap then
   // passed up a chain of mutual supports and was stored.
   const std::vector<Vec3> neighbours = {
-{2.3651193579978647, 1.888791680704909, 11.701576617197029},  // 445
+      {2.3651193579978647, 1.888791680704909, 11.701576617197029},  // 445
       {3.3213661125248053, 2.439717092569727, 11.94102103222821},  // 474
       {3.2456793469448915, 3.2754097435853193, 12.484978113765516},  // 485
       {1.7696185718560486, 3.3402032314501993, 11.912982736600402},  // 489
@@ -142,8 +145,14 @@ TEST(DropAndRollRegression, RollOnATinyCircleStartsAtTheSphereAndPressesIntoNoth
   EXPECT_EQ(turn.result.status, arches::generator::TurnStatus::Stable);
   EXPECT_GT(turn.closest, 1 - 1e-9);
   ASSERT_EQ(turn.support_distances.size(), 3u);
-  // The supports touch within the contact tolerance: the roll kept 541's gap, it did not close it.
+  // The supports touch within the contact tolerance: 498 is the new contact (σ), 535 and 541
+  // the spheres rolled on, each at the distance it had at the start (541's gap of 9.8e-10σ kept,
+  // not closed: closing it is what moved the sphere into 533).
   for (double d : turn.support_distances) EXPECT_NEAR(d, 1.0, 1e-9);
+  const Vec3 s541 = neighbours[18];
+  const double before = arches::generator::Packing(arches::generator::Box{6.0, 6.0}, 1.0).minimumImage(s541 - mover).norm();
+  EXPECT_NEAR(before - 1, 9.7657e-10, 1e-14);
+  EXPECT_NEAR(turn.distance_to[18], before, 1e-13);
 }
 
 }  // namespace

@@ -110,6 +110,40 @@ TEST(RollOnTwo, ReleaseWhereAForceVanishes) {
   EXPECT_LT(path->point(path->end_angle + h).z(), path->point(path->end_angle).z());
 }
 
+// A sphere that touches its two supports only within a tolerance is not on the circle at
+// exactly σ from both. The path must start at its centre, keep both distances, and release
+// where a normal force of the actual geometry vanishes (the lever arms of an off-midpoint
+// circle centre). Distances 1 and 1.05 make any of these errors far larger than rounding.
+TEST(RollOnTwo, OffSigmaStartKeepsBothDistancesAndReleasesWhereAForceVanishes) {
+  const Vec3 a(0, 0, 0), b(1.0, 0.2, 0.3);
+  const double d = (b - a).norm(), ra = 1.0, rb = 1.05;
+  const Vec3 u = (b - a) / d;
+  const double t = (d * d + ra * ra - rb * rb) / (2 * d);
+  const double rho = std::sqrt(ra * ra - t * t);
+  const Vec3 r = (Vec3(0, 0, 1) - u.z() * u).normalized();
+  const Vec3 e = u.cross(r).normalized();
+  const Vec3 p = a + t * u + rho * (std::cos(0.3) * r + std::sin(0.3) * e);
+  const auto path = rollOnTwo(p, a, b, kSigma, 1);
+  ASSERT_TRUE(path.has_value());
+  ASSERT_LT(path->end_angle, kNoEvent);
+  EXPECT_LT((path->point(0) - p).norm(), 1e-14);
+  for (double f : {0.25, 0.5, 1.0}) {
+    const Vec3 q = path->point(f * path->end_angle);
+    EXPECT_NEAR((q - a).norm(), ra, 1e-14);
+    EXPECT_NEAR((q - b).norm(), rb, 1e-14);
+  }
+  auto forcesAt = [&](double phi) {
+    const Vec3 q = path->point(phi);
+    Eigen::Matrix<double, 3, 2> nn;
+    nn.col(0) = (q - a).normalized();
+    nn.col(1) = (q - b).normalized();
+    return Eigen::Vector2d(nn.colPivHouseholderQr().solve(Vec3::UnitZ()));
+  };
+  EXPECT_GT(forcesAt(0).minCoeff(), 0);
+  EXPECT_GT(forcesAt(path->end_angle * 0.99).minCoeff(), 0);
+  EXPECT_NEAR(forcesAt(path->end_angle).minCoeff(), 0, 1e-12);
+}
+
 TEST(RollOnTwo, FuzzNearlyTwoSigmaApartStaysOnCircle) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> unit(-1, 1);

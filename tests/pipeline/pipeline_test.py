@@ -263,13 +263,16 @@ class Resume(PipelineTest):
     then extended with more cycles: every configuration of its file ends up stored exactly once,
     and its analysis is complete only when the run is."""
 
-    def shake(self, name, cycles, *extra):
+    def shake(self, name, cycles, *extra, checkpoint_every=2):
         p = self.p
         return p.spawn(name, [
             p.generator, "shake", "--n", "150", "--lx", "4", "--ly", "4", "--amplitude", "0.1", "--mc-sweeps", "20",
             "--drop-max-sweeps", "300", "--cycles", str(cycles), "--sample-every", "2", "--run-id", "resumed",
-            "--checkpoint", "run.ckpt", "--checkpoint-every", "2", "-o", "run.pb", "--stream", self.work,
-            "--store-control", p.control, "--stream-timeout", "60", *extra])
+            "--checkpoint", "run.ckpt", "--checkpoint-every", str(checkpoint_every), "-o", "run.pb",
+            "--stream", self.work, "--store-control", p.control, "--stream-timeout", "60", *extra])
+
+    def logs(self, *names):
+        return "".join(self.p.read_log(n) for n in names)
 
     def analysis(self):
         return self.p.query("SELECT expected_items, completed_at IS NOT NULL FROM analyses WHERE stream_id = 'resumed'")
@@ -296,9 +299,10 @@ class Resume(PipelineTest):
         self.assertEqual(p.stop(first, signal.SIGINT), 128 + signal.SIGINT, p.read_log("gen1"))
         self.assertIn("end not announced", p.read_log("gen1"))
         self.assertEqual(self.analysis(), [(None, 0)], "an interrupted run is not complete")
-        # Killed outright: whatever it had written but not delivered is read back from its file
-        # when the resumed session's store asks for it.
-        second = self.shake("gen2", 600, "--resume")
+        # Killed outright, checkpointing only every 10 cycles: the next session regenerates
+        # configurations the store already holds (they must arrive as the same bytes, not as a
+        # conflict), and what was written but not delivered is read back from the run's file.
+        second = self.shake("gen2", 600, "--resume", checkpoint_every=10)
         p.wait_for(lambda: self.stored() >= 60, what="the resumed session's results")
         second.kill()
         second.wait()
@@ -313,6 +317,15 @@ class Resume(PipelineTest):
         self.assertEqual(self.analysis(), [(320, 1)])
         self.assert_file_stored_once(320)
         self.assertIn("extended from 300 to 320 items", p.read_log("store"))
+        # The stopped session left configurations written but never sent (the sink's queue at the
+        # signal); a resumed session sent them from the file.
+        self.assertRegex(p.read_log("gen1"), r"\((all stored|some not confirmed stored); [1-9]\d* more written but not sent\)")
+        self.assertIn("of an earlier session recovered for the store", self.logs("gen2", "gen3"))
+        store_log = p.read_log("store")
+        self.assertNotIn("different contents", store_log)
+        self.assertNotIn("rejected", store_log.replace("rejected: none", ""))
+        for name in ("gen1", "gen2", "gen3", "gen4"):
+            self.assertNotIn("inconsistent", p.read_log(name), name)
         self.assertEqual(p.query("PRAGMA integrity_check"), [("ok",)])
         p.stop(store)
 

@@ -67,7 +67,9 @@ void Producer::handleStatus(const v1::StreamStatus& status) {
                                                                     "', this is '" + options_.stream_id + "'"));
     return;
   }
-  if (status.contiguous() > next_item_) {
+  // A resumed session regenerates from its checkpoint what the store may already hold, so a
+  // watermark ahead of it is expected there; on a fresh stream it means a confused store.
+  if (status.contiguous() > next_item_ && options_.first_item == 0) {
     rejections_.record("control", RejectedMessage("inconsistent", "store reports " +
                                                                       std::to_string(status.contiguous()) +
                                                                       " contiguous items of " +
@@ -77,10 +79,20 @@ void Producer::handleStatus(const v1::StreamStatus& status) {
   // Analysis 0: the store has not heard of this stream (its StreamStart was lost).
   acknowledged_ = status.analysis_id() != 0;
   analysis_id_ = status.analysis_id();
+  // Items of an earlier session below the store's watermark's gap (written to the run's file but
+  // never delivered) are sent again at once: waiting for the end would keep every item of this
+  // session retained behind the gap.
+  if (acknowledged_ && !backfilled_ && options_.recover && status.contiguous() < options_.first_item) {
+    for (std::uint64_t item = status.contiguous(); item < options_.first_item; ++item) resend_queue_[item] = true;
+    spdlog::info("[producer] stream {}: the store holds items below {} only; sending {} .. {} again from the run's file",
+                 options_.stream_id, status.contiguous(), status.contiguous(), options_.first_item - 1);
+  }
+  if (acknowledged_) backfilled_ = true;
   // Everything below the watermark is durable in the store: no need to keep it.
   retained_.erase(retained_.begin(), retained_.lower_bound(status.contiguous()));
   for (const std::uint64_t item : status.resend()) {
-    if (retained_.count(item) || (item < options_.first_item && options_.recover)) resend_queue_[item] = true;
+    if (retained_.count(item) || (item < options_.first_item && options_.recover && !unrecoverable_.count(item)))
+      resend_queue_[item] = true;
     else if (item >= next_item_)
       rejections_.record("control", RejectedMessage("inconsistent", "resend of item " + std::to_string(item) +
                                                                         " which was never sent"));
@@ -176,7 +188,8 @@ void Producer::sendQueuedResends(Clock::time_point deadline, bool interruptible)
     for (const std::uint64_t item : lost) {
       const auto it = found.find(item);
       if (it == found.end()) {
-        resend_queue_.erase(item);  // asked again on the store's next request, not in a loop here
+        resend_queue_.erase(item);
+        unrecoverable_.insert(item);  // not looked for again
         spdlog::warn("[producer] stream {}: the store misses item {} of an earlier session, which cannot be recovered",
                      options_.stream_id, item);
         continue;
@@ -224,8 +237,8 @@ ProducerSummary Producer::finish() {
 }
 
 ProducerSummary Producer::finishInterrupted() {
-  // Heartbeats (not the end) keep the store answering with its watermark; resends are served
-  // so that a worker lost meanwhile does not leave a hole below it.
+  // Heartbeats (not the end) keep the store answering with its watermark until it has stored
+  // what was sent; resends already queued (an earlier session's items) still go out.
   const auto deadline = Clock::now() + options_.shutdown_grace;
   sendStartOrHeartbeat();
   while (!retained_.empty() && Clock::now() < deadline) {

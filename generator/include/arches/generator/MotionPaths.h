@@ -1,6 +1,7 @@
 // Closed-form pieces of a sphere's steepest-descent path (PHYSICS.md §3): the vertical fall,
-// the roll on one sphere (a vertical great circle) and the roll on two (the circle of points at
-// σ from both), and the first contact event along each, solved exactly rather than stepped.
+// the roll on one sphere (a vertical great circle) and the roll on two (the circle through the
+// centre about their axis, which keeps both distances), and the first contact event along each,
+// solved exactly rather than stepped.
 //
 // Every circular path is p(φ) = c + ρ (cos φ e₁ + sin φ e₂), φ >= 0, starting at the current
 // centre (φ = 0) and going downhill; its arc length is ρ φ. A scalar along such a path is

@@ -52,6 +52,10 @@ class DelimitedReader {
 
 void writeDelimited(std::ostream& out, const google::protobuf::Message& message);
 
+// The message's bytes with deterministic serialisation (map entries in key order): the same
+// content always gives the same bytes, which the store compares when an item arrives twice.
+std::string serializeDeterministic(const google::protobuf::Message& message);
+
 std::string toJson(const google::protobuf::Message& message, bool pretty = true);
 void fromJson(const std::string& json, google::protobuf::Message& message,
               const std::string& what = "JSON input");

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -111,6 +112,8 @@ class Producer {
   std::uint64_t next_item_ = 0;
   std::uint64_t resent_ = 0;
   std::uint64_t recovered_ = 0;  // earlier sessions' items sent again from `recover`
+  std::set<std::uint64_t> unrecoverable_;  // earlier sessions' items `recover` did not find
+  bool backfilled_ = false;  // the gap below first_item has been queued (once, at the first answer)
   std::uint64_t analysis_id_ = 0;
   bool acknowledged_ = false;   // the store has answered at least once
   bool ending_ = false;
