@@ -292,11 +292,16 @@ class Resume(PipelineTest):
         p = self.p
         self.work = p.endpoint("work")
         store = p.start_store()
-        p.start_worker("w1", self.work)
-        # Stopped by a signal: the end is not announced, so the analysis stays incomplete.
+        worker = p.start_worker("w1", self.work)
+        # Stopped by a signal: the end is not announced, so the analysis stays incomplete. The
+        # worker is paused first, so the generator's pipe and queue fill: configurations written
+        # to the file and checkpoint but never delivered, for the next session to recover.
         first = self.shake("gen1", 600)
         p.wait_for(lambda: self.stored() >= 10, what="first results stored")
+        worker.send_signal(signal.SIGSTOP)
+        time.sleep(1)
         self.assertEqual(p.stop(first, signal.SIGINT), 128 + signal.SIGINT, p.read_log("gen1"))
+        worker.send_signal(signal.SIGCONT)
         self.assertIn("end not announced", p.read_log("gen1"))
         self.assertEqual(self.analysis(), [(None, 0)], "an interrupted run is not complete")
         # Killed outright, checkpointing only every 10 cycles: the next session regenerates
@@ -317,9 +322,9 @@ class Resume(PipelineTest):
         self.assertEqual(self.analysis(), [(320, 1)])
         self.assert_file_stored_once(320)
         self.assertIn("extended from 300 to 320 items", p.read_log("store"))
-        # The stopped session left configurations written but never sent (the sink's queue at the
-        # signal); a resumed session sent them from the file.
-        self.assertRegex(p.read_log("gen1"), r"\((all stored|some not confirmed stored); [1-9]\d* more written but not sent\)")
+        # The stopped session left configurations written but never delivered (its queue, and the
+        # items in flight when it exited); a resumed session sent them from the file.
+        self.assertRegex(p.read_log("gen1"), r"\(some not confirmed stored; [1-9]\d* more written but not sent\)")
         self.assertIn("of an earlier session recovered for the store", self.logs("gen2", "gen3"))
         store_log = p.read_log("store")
         self.assertNotIn("different contents", store_log)
