@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -31,6 +32,19 @@ inline double wrapNear(double x, double l) {
 }
 
 }  // namespace
+
+bool metropolisAccepts(double u, double x) {
+  // Taylor bounds 1 − x + x²/2 − x³/6 <= exp(−x) <= 1 − x + x²/2 (x >= 0) decide whenever u is
+  // clear of them by far more than the rounding of either side, so the answer is the one
+  // u < std::exp(−x) gives, bit for bit; exp is paid only in the band between, which at the
+  // compression's steps (x < 1) holds about one uphill trial in 80.
+  constexpr double kMargin = 1e-12;
+  const double upper = 1 - x + 0.5 * x * x;
+  if (u >= upper + kMargin) return false;
+  const double lower = upper - x * x * x / 6;
+  if (u < lower - kMargin) return true;
+  return u < std::exp(-x);
+}
 
 void validate(const MonteCarloOptions& o) {
   if (o.sweeps < 0) throw InvalidGeometry("Monte Carlo sweeps " + std::to_string(o.sweeps) + " must not be negative");
@@ -71,13 +85,13 @@ void MonteCarlo::buildNeighbours(double step) {
   skin_ = 0.3 * sigma_ + 4 * std::sqrt(3.0) * step * sigma_;
   const double reach = sigma_ + skin_, reach2 = reach * reach;
   first_.assign(n_mobile + 1, 0);
-  ids_.clear();
+  neighbours_.clear();
   reference_.resize(n_mobile);
   for (std::size_t m = 0; m < n_mobile; ++m) {
     const int id = static_cast<int>(n_base + m);
     const Vec3& p = packing_.position(id);
     reference_[m] = p;
-    first_[m] = ids_.size();
+    first_[m] = static_cast<std::uint32_t>(neighbours_.size());
     by_distance_.clear();
     cells_.forEachNear(p, reach, [&](int j) {
       if (j == id) return;
@@ -87,22 +101,32 @@ void MonteCarlo::buildNeighbours(double step) {
     // Nearest first: most rejected trials hit one of the closest spheres, so the overlap test
     // stops after a check or two instead of half the list. Ties by id keep the order exact.
     std::sort(by_distance_.begin(), by_distance_.end());
-    for (const auto& entry : by_distance_) ids_.push_back(entry.second);
+    for (const auto& [d2, j] : by_distance_) {
+      // Rounded down to a float, so the stored distance never exceeds the true one.
+      float lower = static_cast<float>(d2);
+      if (static_cast<double>(lower) > d2) lower = std::nextafter(lower, 0.0f);
+      neighbours_.push_back({j, lower});
+    }
   }
-  first_[n_mobile] = ids_.size();
+  if (neighbours_.size() > std::numeric_limits<std::uint32_t>::max())
+    throw std::length_error("Monte Carlo: " + std::to_string(neighbours_.size()) + " neighbour entries exceed 32-bit offsets");
+  first_[n_mobile] = static_cast<std::uint32_t>(neighbours_.size());
   max_displacement_ = 0;
   max_displacement2_ = 0;
   built_ = true;
 }
 
-bool MonteCarlo::overlapsNeighbour(std::size_t m, const Vec3& p) const {
+bool MonteCarlo::overlapsNeighbour(std::size_t m, const Vec3& p, double cut2) const {
   // Stored positions are wrapped into the box and p is within a step of one, so every
   // separation lies within (−1.5 L, 1.5 L): one conditional shift gives the minimum image, which
   // is the hot path of the whole cycle (a division and nearbyint per neighbour otherwise).
   const double lx = packing_.box().lx, ly = packing_.box().ly;
   const double hx = lx / 2, hy = ly / 2;
-  for (std::size_t k = first_[m]; k < first_[m + 1]; ++k) {
-    const Vec3& q = packing_.position(ids_[k]);
+  const Neighbour* end = neighbours_.data() + first_[m + 1];
+  for (const Neighbour* k = neighbours_.data() + first_[m]; k != end; ++k) {
+    // The list is sorted by reference distance: from here on nothing can be reached.
+    if (k->reference_distance2 >= cut2) return false;
+    const Vec3& q = packing_.position(k->id);
     double dx = q.x() - p.x(), dy = q.y() - p.y();
     const double dz = q.z() - p.z();
     dx = nearestImage(dx, lx, hx);
@@ -122,39 +146,64 @@ SweepCount MonteCarlo::sweepDeferringCells(Random& random, double step, double t
   SweepCount count;
   const std::size_t n_mobile = packing_.mobileCount();
   if (n_mobile == 0) return count;
-  const auto first = static_cast<double>(packing_.baseCount());
+  const auto n_base = static_cast<int>(packing_.baseCount());
+  const auto n_mobile_real = static_cast<double>(n_mobile);
   const double floor_z = sigma_ / 2;
   const double width = 2 * step * sigma_;
   const bool thermal = std::isfinite(temperature);
   const double reach = std::sqrt(3.0) * step * sigma_;  // farthest a trial can land
   const double lx = packing_.box().lx, ly = packing_.box().ly;
   const double hx = lx / 2, hy = ly / 2;
+  // A trial centre is within max d + reach of its sphere's reference position and a neighbour
+  // within max d of its own, so a neighbour whose reference distance is at least
+  // σ + 2·max d + reach cannot overlap it (triangle inequality; the factor covers rounding).
+  // Right after a rebuild that is the contact shell only, instead of the whole skin.
+  const auto cutFor = [&](double max_d) {
+    const double cut = sigma_ + 2 * max_d + reach;
+    return cut * cut * (1 + 1e-9);
+  };
+  double cut2 = cutFor(max_displacement_);
+  // 53-bit uniform × n keeps the choice unbiased to far below anything measurable.
+  // The product is non-negative, so truncation is the floor (and cheaper without SSE4.1).
+  const auto drawMobile = [&] { return static_cast<std::size_t>(random.uniform() * n_mobile_real); };
+  std::size_t mobile = drawMobile();
   for (std::size_t trial = 0; trial < n_mobile; ++trial) {
-    if (!built_ || 2 * max_displacement_ + reach >= skin_) buildNeighbours(step);
-    // 53-bit uniform × n keeps the choice unbiased to far below anything measurable.
-    const int id = static_cast<int>(first + std::floor(random.uniform() * static_cast<double>(n_mobile)));
-    const Vec3& old = packing_.position(id);
+    if (!built_ || 2 * max_displacement_ + reach >= skin_) {
+      buildNeighbours(step);
+      cut2 = cutFor(max_displacement_);
+    }
+    const std::size_t self_mobile = mobile;
+    const int self = n_base + static_cast<int>(self_mobile);
+    const Vec3& old = packing_.position(self);
     const Vec3 d((random.uniform() - 0.5) * width, (random.uniform() - 0.5) * width, (random.uniform() - 0.5) * width);
     ++count.trials;
     Vec3 p = old + d;
-    if (p.z() < floor_z) continue;
+    bool allowed = p.z() >= floor_z;
     // The Metropolis test is cheaper than the overlap test, so it goes first; it draws a
     // number only for uphill moves, which keeps the stream a function of the state alone.
-    if (thermal && d.z() > 0 && !(random.uniform() < std::exp(-d.z() / (temperature * sigma_)))) continue;
-    const auto mobile = static_cast<std::size_t>(id - static_cast<int>(first));
-    if (overlapsNeighbour(mobile, p)) continue;
+    if (allowed && thermal && d.z() > 0) allowed = metropolisAccepts(random.uniform(), d.z() / (temperature * sigma_));
+    // This trial's numbers are all drawn, so the next trial's sphere is known: start loading
+    // its list and position now, while this overlap test runs (random picks miss the cache).
+    if (trial + 1 < n_mobile) {
+      mobile = drawMobile();
+      __builtin_prefetch(&packing_.position(n_base + static_cast<int>(mobile)));
+      __builtin_prefetch(neighbours_.data() + first_[mobile]);
+    }
+    if (!allowed) continue;
+    if (overlapsNeighbour(self_mobile, p, cut2)) continue;
     p.x() = wrapNear(p.x(), lx);
     p.y() = wrapNear(p.y(), ly);
-    packing_.setWrappedPosition(id, p);
+    packing_.setWrappedPosition(self, p);
     cells_stale_ = true;  // the cell list is brought up to date before anything reads it
     ++count.accepted;
-    const Vec3& reference = reference_[mobile];
+    const Vec3& reference = reference_[self_mobile];
     const double mx = nearestImage(p.x() - reference.x(), lx, hx), my = nearestImage(p.y() - reference.y(), ly, hy);
     const double mz = p.z() - reference.z();
     const double moved2 = mx * mx + my * my + mz * mz;
     if (moved2 > max_displacement2_) {
       max_displacement2_ = moved2;
       max_displacement_ = std::sqrt(moved2);
+      cut2 = cutFor(max_displacement_);
     }
   }
   return count;

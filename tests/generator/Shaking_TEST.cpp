@@ -307,6 +307,24 @@ TEST(MonteCarlo, CompressionAdaptsTheStepAndCreatesNoOverlap) {
   }
 }
 
+TEST(MonteCarlo, MetropolisDecisionIsExactlyTheExpComparison) {
+  // Grid over the compression's range and far beyond, plus u at and one ulp around exp(−x),
+  // where a shortcut with a wrong bound or margin would disagree.
+  int checked = 0;
+  for (int i = 0; i <= 4000; ++i) {
+    const double x = i == 0 ? 0.0 : std::pow(10.0, -6.0 + 8.0 * i / 4000.0);
+    const double e = std::exp(-x);
+    std::vector<double> us = {e, std::nextafter(e, 0.0), std::nextafter(e, 1.0), 0.0, std::nextafter(1.0, 0.0)};
+    for (int k = 1; k < 50; ++k) us.push_back(k / 50.0);
+    for (double d : {1e-13, 1e-12, 1e-11, 1e-6}) us.push_back(std::clamp(e - d, 0.0, 1.0)), us.push_back(std::min(e + d, 1.0));
+    for (double u : us) {
+      ASSERT_EQ(metropolisAccepts(u, x), u < e) << "u = " << u << ", x = " << x;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 200000);
+}
+
 TEST(Expansion, StretchesHeightsAboveTheBasePlaneOnly) {
   Packing packing({4, 4}, 1.0);
   packing.addBase({1, 1, 0.5});

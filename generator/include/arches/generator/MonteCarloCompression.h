@@ -40,6 +40,10 @@ struct CompressionReport {
 // Throws InvalidGeometry naming the bad value.
 void validate(const MonteCarloOptions& options);
 
+// The Metropolis decision u < exp(−x) for an uphill move (x = Δz / T >= 0, u uniform in [0, 1)),
+// exactly as written but mostly without calling exp.
+bool metropolisAccepts(double u, double x);
+
 class MonteCarlo {
  public:
   // The packing and the cell list must hold the same spheres; both are updated on acceptance.
@@ -65,7 +69,8 @@ class MonteCarlo {
   // spheres that moved at most d_j, so the lists stay complete while 2·max d + √3·step < skin;
   // the overlap test then gives exactly the cell-list answer, so results do not depend on them.
   void buildNeighbours(double step);
-  bool overlapsNeighbour(std::size_t mobile, const Vec3& p) const;
+  // Scans the list only up to reference distances below √cut2 (see sweepDeferringCells).
+  bool overlapsNeighbour(std::size_t mobile, const Vec3& p, double cut2) const;
   // Accepted moves leave the cell list behind (a cell lookup per move was a twentieth of the
   // compression); syncCells() moves every mobile sphere to its cell before the lists are rebuilt
   // and before sweep() or compress() return, so callers always see an exact cell list.
@@ -76,8 +81,14 @@ class MonteCarlo {
   CellList& cells_;
   double sigma_;
   double sigma2_;
-  std::vector<std::size_t> first_;   // neighbours of mobile m: ids_[first_[m] .. first_[m + 1])
-  std::vector<int> ids_;
+  // One list entry: 8 bytes, so a list takes few cache lines (trials pick spheres at random,
+  // and the compression's cost is mostly waiting for memory).
+  struct Neighbour {
+    int id;
+    float reference_distance2;  // squared distance at the build, rounded down; ascending per list
+  };
+  std::vector<std::uint32_t> first_;  // neighbours of mobile m: neighbours_[first_[m] .. first_[m + 1])
+  std::vector<Neighbour> neighbours_;
   std::vector<Vec3> reference_;      // mobile positions when the lists were built
   std::vector<std::pair<double, int>> by_distance_;  // scratch of buildNeighbours
   double skin_ = 0;
