@@ -95,6 +95,37 @@ Vec3 DropAndRoll::randomHorizontal() {
   return {std::cos(angle), std::sin(angle), 0.0};
 }
 
+namespace {
+
+// The minimum-norm solution of J·x = r for one to three rows. Rows are unit vectors, so for
+// three the inverse is the cross products over the determinant and for two the 2 × 2 normal
+// equations; near-dependent rows, and four, go to the complete orthogonal decomposition (which
+// the closed forms agree with up to rounding and cost a small fraction of).
+template <class Jacobian, class Residual>
+Vec3 minimumNormStep(const Jacobian& jac, const Residual& res) {
+  constexpr double kWellConditioned = 1e-8;
+  const auto m = jac.rows();
+  if (m == 1) {
+    const Vec3 a = jac.row(0).transpose();
+    const double aa = a.squaredNorm();
+    if (aa > 0) return a * (res[0] / aa);
+  } else if (m == 2) {
+    const Vec3 a = jac.row(0).transpose(), b = jac.row(1).transpose();
+    const double aa = a.squaredNorm(), bb = b.squaredNorm(), ab = a.dot(b);
+    const double det = aa * bb - ab * ab;
+    if (det > kWellConditioned * aa * bb) return a * ((bb * res[0] - ab * res[1]) / det) + b * ((aa * res[1] - ab * res[0]) / det);
+  } else if (m == 3) {
+    const Vec3 a = jac.row(0).transpose(), b = jac.row(1).transpose(), c = jac.row(2).transpose();
+    const Vec3 bc = b.cross(c), ca = c.cross(a), ab = a.cross(b);
+    const double det = a.dot(bc);
+    if (std::abs(det) > std::sqrt(kWellConditioned) * a.norm() * b.norm() * c.norm())
+      return (res[0] * bc + res[1] * ca + res[2] * ab) / det;
+  }
+  return jac.completeOrthogonalDecomposition().solve(res);
+}
+
+}  // namespace
+
 Vec3 DropAndRoll::snap(Vec3 p, std::span<const Contact> constraints, std::span<const double> distance) const {
   // Gauss–Newton on |p − qⱼ| = dⱼ (and z = σ/2): ≤ 3 rows, a correction of rounding size, so two
   // minimum-norm steps reach machine precision. Fixed maximum sizes keep it off the heap.
@@ -119,7 +150,7 @@ Vec3 DropAndRoll::snap(Vec3 p, std::span<const Contact> constraints, std::span<c
     }
     // Already exact: the step would be zero, and so would every later one.
     if ((res.array() == 0.0).all()) break;
-    const Vec3 step = jac.completeOrthogonalDecomposition().solve(res);
+    const Vec3 step = minimumNormStep(jac, res);
     if (!step.allFinite()) break;
     p -= step;
   }

@@ -2,6 +2,7 @@
 #include "arches/generator/SupportForces.h"
 
 #include <algorithm>
+#include <cmath>
 #include <type_traits>
 #include <vector>
 #include <Eigen/Dense>
@@ -17,6 +18,40 @@ constexpr int kStackColumns = 16;
 using StackMatrix = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kStackColumns>;
 using StackVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kStackColumns, 1>;
 using HeapMatrix = Eigen::Matrix<double, 3, Eigen::Dynamic>;
+
+// The least-squares forces on one to three well-conditioned normals in closed form (normal
+// equations for two, Cramer's rule for three): a sphere's passive set is almost always this,
+// and a column-pivoting decomposition per solve was a fifth of a loose cycle. Returns false,
+// leaving the case to the decomposition, when the normals are close to dependent: there the
+// rank decision needs the decomposition's pivots. Where it applies, the answer is the one the
+// decomposition gives up to rounding.
+bool solveSmall(std::span<const Vec3> normals, std::span<const int> set, double* solution) {
+  constexpr double kWellConditioned = 1e-8;  // det relative to the product of the lengths (squared for two)
+  const Vec3& a = normals[static_cast<std::size_t>(set[0])];
+  if (set.size() == 1) {
+    const double aa = a.squaredNorm();
+    if (!(aa > 0)) return false;
+    solution[0] = a.z() / aa;
+    return true;
+  }
+  const Vec3& b = normals[static_cast<std::size_t>(set[1])];
+  if (set.size() == 2) {
+    const double aa = a.squaredNorm(), bb = b.squaredNorm(), ab = a.dot(b);
+    const double det = aa * bb - ab * ab;
+    if (!(det > kWellConditioned * aa * bb)) return false;
+    solution[0] = (bb * a.z() - ab * b.z()) / det;
+    solution[1] = (aa * b.z() - ab * a.z()) / det;
+    return true;
+  }
+  const Vec3& c = normals[static_cast<std::size_t>(set[2])];
+  const Vec3 bc = b.cross(c), ca = c.cross(a), ab = a.cross(b);
+  const double det = a.dot(bc);
+  if (!(std::abs(det) > std::sqrt(kWellConditioned) * a.norm() * b.norm() * c.norm())) return false;
+  solution[0] = bc.z() / det;
+  solution[1] = ca.z() / det;
+  solution[2] = ab.z() / det;
+  return true;
+}
 
 template <class Matrix>
 void solveWith(std::span<const Vec3> normals, std::span<const int> set, int* rank, double* solution) {
@@ -39,6 +74,7 @@ void solveWith(std::span<const Vec3> normals, std::span<const int> set, int* ran
 // Least-squares solution on the columns in `set` (minimum norm if they are dependent), written
 // to solution[0 .. set.size()).
 void solveOnSet(std::span<const Vec3> normals, std::span<const int> set, int* rank, double* solution) {
+  if (!rank && solution && !set.empty() && set.size() <= 3 && solveSmall(normals, set, solution)) return;
   if (set.size() <= static_cast<std::size_t>(kStackColumns)) solveWith<StackMatrix>(normals, set, rank, solution);
   else solveWith<HeapMatrix>(normals, set, rank, solution);
 }

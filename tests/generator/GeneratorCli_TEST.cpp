@@ -4,6 +4,7 @@
 #include <iterator>
 #include <string>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <google/protobuf/util/message_differencer.h>
 #include <gtest/gtest.h>
@@ -57,7 +58,9 @@ TEST(GeneratorCli, ExitCodes) {
 
 namespace {
 int runTool(const char* exe, const std::string& args, std::string* output = nullptr) {
-  const std::string log = temp("check.log");
+  // One log per process: ctest runs these tests in parallel processes, and a shared log let
+  // one test read the other's output (seen once under load).
+  const std::string log = temp("check-" + std::to_string(::getpid()) + ".log");
   const std::string command = std::string(exe) + " " + args + " >" + log + " 2>&1";
   const int status = std::system(command.c_str());
   if (output) *output = slurp(log);
