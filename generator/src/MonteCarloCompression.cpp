@@ -137,12 +137,17 @@ bool MonteCarlo::overlapsNeighbour(std::size_t m, const Vec3& p, double cut2) co
 }
 
 SweepCount MonteCarlo::sweep(Random& random, double step, double temperature) {
-  const SweepCount count = sweepDeferringCells(random, step, temperature);
+  // A lone sweep (the cycle's randomisation, at a step several times the compression's) is
+  // cheaper on the cell list than building Verlet lists with a skin for that step, which the
+  // compression would then carry for hundreds of sweeps; the decisions are the same.
   syncCells();
+  const SweepCount count = runSweep(random, step, temperature, NeighbourSource::Cells);
+  if (count.accepted > 0) built_ = false;  // the lists no longer know where the spheres are
   return count;
 }
 
-SweepCount MonteCarlo::sweepDeferringCells(Random& random, double step, double temperature) {
+SweepCount MonteCarlo::runSweep(Random& random, double step, double temperature, NeighbourSource source) {
+  const bool lists = source == NeighbourSource::VerletLists;
   SweepCount count;
   const std::size_t n_mobile = packing_.mobileCount();
   if (n_mobile == 0) return count;
@@ -168,7 +173,7 @@ SweepCount MonteCarlo::sweepDeferringCells(Random& random, double step, double t
   const auto drawMobile = [&] { return static_cast<std::size_t>(random.uniform() * n_mobile_real); };
   std::size_t mobile = drawMobile();
   for (std::size_t trial = 0; trial < n_mobile; ++trial) {
-    if (!built_ || 2 * max_displacement_ + reach >= skin_) {
+    if (lists && (!built_ || 2 * max_displacement_ + reach >= skin_)) {
       buildNeighbours(step);
       cut2 = cutFor(max_displacement_);
     }
@@ -187,15 +192,19 @@ SweepCount MonteCarlo::sweepDeferringCells(Random& random, double step, double t
     if (trial + 1 < n_mobile) {
       mobile = drawMobile();
       __builtin_prefetch(&packing_.position(n_base + static_cast<int>(mobile)));
-      __builtin_prefetch(neighbours_.data() + first_[mobile]);
+      if (lists) __builtin_prefetch(neighbours_.data() + first_[mobile]);
     }
     if (!allowed) continue;
-    if (overlapsNeighbour(self_mobile, p, cut2)) continue;
+    if (lists ? overlapsNeighbour(self_mobile, p, cut2) : overlaps(self, p)) continue;
     p.x() = wrapNear(p.x(), lx);
     p.y() = wrapNear(p.y(), ly);
     packing_.setWrappedPosition(self, p);
-    cells_stale_ = true;  // the cell list is brought up to date before anything reads it
     ++count.accepted;
+    if (!lists) {
+      cells_.move(self, p);
+      continue;
+    }
+    cells_stale_ = true;  // the cell list is brought up to date before anything reads it
     const Vec3& reference = reference_[self_mobile];
     const double mx = nearestImage(p.x() - reference.x(), lx, hx), my = nearestImage(p.y() - reference.y(), ly, hy);
     const double mz = p.z() - reference.z();
@@ -213,7 +222,7 @@ CompressionReport MonteCarlo::compress(Random& random, const MonteCarloOptions& 
   CompressionReport report;
   step = std::clamp(step, options.min_step, options.max_step);
   for (int s = 0; s < options.sweeps; ++s) {
-    const SweepCount c = sweepDeferringCells(random, step, options.temperature);
+    const SweepCount c = runSweep(random, step, options.temperature, NeighbourSource::VerletLists);
     report.moves.trials += c.trials;
     report.moves.accepted += c.accepted;
     report.last_acceptance = c.acceptance();

@@ -2,6 +2,7 @@
 #include "arches/generator/SupportForces.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <type_traits>
 #include <vector>
@@ -164,7 +165,13 @@ void solveSupportForces(std::span<const Vec3> normals, SupportForces& out) {
     else out.force[i] = 0.0;
     residual -= out.force[i] * normals[i];
   }
-  if (!out.active.empty()) solveOnSet(normals, out.active, &out.rank, nullptr);
+  if (!out.active.empty()) {
+    // Full rank is certain when the closed form applies (its conditioning bound is far above
+    // the decomposition's pivot threshold); only near-dependent sets need the pivots.
+    std::array<double, 3> unused{};
+    if (out.active.size() <= 3 && solveSmall(normals, out.active, unused.data())) out.rank = static_cast<int>(out.active.size());
+    else solveOnSet(normals, out.active, &out.rank, nullptr);
+  }
   out.descent = -residual;
 }
 

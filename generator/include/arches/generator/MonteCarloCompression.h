@@ -69,12 +69,15 @@ class MonteCarlo {
   // spheres that moved at most d_j, so the lists stay complete while 2·max d + √3·step < skin;
   // the overlap test then gives exactly the cell-list answer, so results do not depend on them.
   void buildNeighbours(double step);
-  // Scans the list only up to reference distances below √cut2 (see sweepDeferringCells).
+  // Scans the list only up to reference distances below √cut2 (see runSweep).
   bool overlapsNeighbour(std::size_t mobile, const Vec3& p, double cut2) const;
   // Accepted moves leave the cell list behind (a cell lookup per move was a twentieth of the
   // compression); syncCells() moves every mobile sphere to its cell before the lists are rebuilt
   // and before sweep() or compress() return, so callers always see an exact cell list.
-  SweepCount sweepDeferringCells(Random& random, double step, double temperature);
+  // With the Verlet lists, accepted moves are deferred in the cell list as above; with the cell
+  // list alone (sweep()), each accepted move updates it at once.
+  enum class NeighbourSource { VerletLists, Cells };
+  SweepCount runSweep(Random& random, double step, double temperature, NeighbourSource source);
   void syncCells();
 
   Packing& packing_;

@@ -58,8 +58,8 @@ class Packing {
 
   // Shortest periodic representative of a displacement (z untouched).
   Vec3 minimumImage(Vec3 d) const {
-    d.x() -= box_.lx * std::nearbyint(d.x() / box_.lx);
-    d.y() -= box_.ly * std::nearbyint(d.y() / box_.ly);
+    d.x() = nearestImage(d.x(), box_.lx);
+    d.y() = nearestImage(d.y(), box_.ly);
     return d;
   }
   // The periodic image of q nearest to p.
@@ -67,6 +67,16 @@ class Packing {
   Vec3 wrap(Vec3 p) const;
 
  private:
+  // d − l·nearbyint(d / l): the separations met here are within 1.5 l, where one conditional
+  // shift gives the same (the contact search spent a tenth of its time on the division).
+  static double nearestImage(double d, double l) {
+    const double half = 0.5 * l;
+    if (d >= -half && d <= half) return d;
+    if (d > half && d < 3 * half) return d - l;
+    if (d < -half && d > -3 * half) return d + l;
+    return d - l * std::nearbyint(d / l);
+  }
+
   Box box_;
   double sigma_;
   std::size_t n_base_ = 0;
