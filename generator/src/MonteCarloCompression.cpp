@@ -116,7 +116,7 @@ void MonteCarlo::buildNeighbours(double step) {
   built_ = true;
 }
 
-bool MonteCarlo::overlapsNeighbour(std::size_t m, const Vec3& p, double cut2) const {
+inline bool MonteCarlo::overlapsNeighbour(std::size_t m, const Vec3& p, double cut2) const {
   // Stored positions are wrapped into the box and p is within a step of one, so every
   // separation lies within (−1.5 L, 1.5 L): one conditional shift gives the minimum image, which
   // is the hot path of the whole cycle (a division and nearbyint per neighbour otherwise).
@@ -146,7 +146,9 @@ SweepCount MonteCarlo::sweep(Random& random, double step, double temperature) {
   return count;
 }
 
-SweepCount MonteCarlo::runSweep(Random& random, double step, double temperature, NeighbourSource source) {
+SweepCount MonteCarlo::runSweep(Random& shared_random, double step, double temperature, NeighbourSource source) {
+  // A local copy keeps the generator's state in registers across the loop (written back below).
+  Random random = shared_random;
   const bool lists = source == NeighbourSource::VerletLists;
   SweepCount count;
   const std::size_t n_mobile = packing_.mobileCount();
@@ -215,6 +217,7 @@ SweepCount MonteCarlo::runSweep(Random& random, double step, double temperature,
       cut2 = cutFor(max_displacement_);
     }
   }
+  shared_random = random;
   return count;
 }
 
