@@ -11,14 +11,6 @@ namespace arches::generator {
 
 namespace {
 
-// Separations between stored positions (in [0, L)) and points within a step of them lie in
-// (−1.5 L, 1.5 L): one conditional shift gives the minimum image (no division, no nearbyint).
-inline double nearestImage(double d, double l, double half) {
-  if (d > half) return d - l;
-  if (d < -half) return d + l;
-  return d;
-}
-
 // A coordinate at most a step outside [0, L), wrapped with the result of Packing's general wrap
 // (floor of a division per coordinate) in one conditional shift.
 inline double wrapNear(double x, double l) {
@@ -129,8 +121,8 @@ inline bool MonteCarlo::overlapsNeighbour(std::size_t m, const Vec3& p, double c
     const Vec3& q = packing_.position(k->id);
     double dx = q.x() - p.x(), dy = q.y() - p.y();
     const double dz = q.z() - p.z();
-    dx = nearestImage(dx, lx, hx);
-    dy = nearestImage(dy, ly, hy);
+    dx = oneBoxImage(dx, lx, hx);
+    dy = oneBoxImage(dy, ly, hy);
     if (dx * dx + dy * dy + dz * dz < sigma2_) return true;
   }
   return false;
@@ -208,7 +200,7 @@ SweepCount MonteCarlo::runSweep(Random& shared_random, double step, double tempe
     }
     cells_stale_ = true;  // the cell list is brought up to date before anything reads it
     const Vec3& reference = reference_[self_mobile];
-    const double mx = nearestImage(p.x() - reference.x(), lx, hx), my = nearestImage(p.y() - reference.y(), ly, hy);
+    const double mx = oneBoxImage(p.x() - reference.x(), lx, hx), my = oneBoxImage(p.y() - reference.y(), ly, hy);
     const double mz = p.z() - reference.z();
     const double moved2 = mx * mx + my * my + mz * mz;
     if (moved2 > max_displacement2_) {

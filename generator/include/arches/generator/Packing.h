@@ -31,6 +31,14 @@ struct Box {
   double ly = 6.0;
 };
 
+// Minimum image of a separation known to lie in (−1.5 l, 1.5 l) (half = l / 2): one conditional
+// shift, no division. Callers that cannot promise the range use Packing::minimumImage.
+inline double oneBoxImage(double d, double l, double half) {
+  if (d > half) return d - l;
+  if (d < -half) return d + l;
+  return d;
+}
+
 class Packing {
  public:
   // Throws InvalidGeometry unless σ > 0 and both box sides are at least 2σ (below that a
@@ -71,9 +79,7 @@ class Packing {
   // shift gives the same (the contact search spent a tenth of its time on the division).
   static double nearestImage(double d, double l) {
     const double half = 0.5 * l;
-    if (d >= -half && d <= half) return d;
-    if (d > half && d < 3 * half) return d - l;
-    if (d < -half && d > -3 * half) return d + l;
+    if (d > -3 * half && d < 3 * half) return oneBoxImage(d, l, half);
     return d - l * std::nearbyint(d / l);
   }
 
