@@ -99,6 +99,7 @@ void MonteCarlo::buildNeighbours(double step) {
       if (static_cast<double>(lower) > d2) lower = std::nextafter(lower, 0.0f);
       neighbours_.push_back({j, lower});
     }
+    neighbours_.push_back({-1, std::numeric_limits<float>::infinity()});  // ends every scan
   }
   if (neighbours_.size() > std::numeric_limits<std::uint32_t>::max())
     throw std::length_error("Monte Carlo: " + std::to_string(neighbours_.size()) + " neighbour entries exceed 32-bit offsets");
@@ -108,22 +109,28 @@ void MonteCarlo::buildNeighbours(double step) {
   built_ = true;
 }
 
-inline bool MonteCarlo::overlapsNeighbour(std::size_t m, const Vec3& p, double cut2) const {
+inline bool MonteCarlo::overlapsNeighbour(std::size_t m, const Vec3& p, float cut2) const {
   // Stored positions are wrapped into the box and p is within a step of one, so every
-  // separation lies within (−1.5 L, 1.5 L): one conditional shift gives the minimum image, which
-  // is the hot path of the whole cycle (a division and nearbyint per neighbour otherwise).
-  const double lx = packing_.box().lx, ly = packing_.box().ly;
-  const double hx = lx / 2, hy = ly / 2;
-  const Neighbour* end = neighbours_.data() + first_[m + 1];
-  for (const Neighbour* k = neighbours_.data() + first_[m]; k != end; ++k) {
-    // The list is sorted by reference distance: from here on nothing can be reached.
-    if (k->reference_distance2 >= cut2) return false;
+  // separation lies within (−1.5 L, 1.5 L): one conditional shift gives the minimum image. x and
+  // y go together through a two-lane vector, the shifts as masks instead of branches: whether a
+  // neighbour lies across the periodic edge is a coin toss for spheres near it, and these were
+  // the scan's worst-predicted branches. The values are oneBoxImage's (a shift of 0 changes
+  // nothing, and the sum keeps its order), so the decisions are the same bit for bit.
+  const XY box{packing_.box().lx, packing_.box().ly};
+  const XY half = box / 2;
+  const XY pxy{p.x(), p.y()};
+  const double pz = p.z();
+  // The list ends in a sentinel whose reference distance is infinite, so the reach test alone
+  // ends the scan: the list is sorted by reference distance, and from there on nothing can be
+  // reached.
+  for (const Neighbour* k = neighbours_.data() + first_[m]; k->reference_distance2 < cut2; ++k) {
     const Vec3& q = packing_.position(k->id);
-    double dx = q.x() - p.x(), dy = q.y() - p.y();
-    const double dz = q.z() - p.z();
-    dx = oneBoxImage(dx, lx, hx);
-    dy = oneBoxImage(dy, ly, hy);
-    if (dx * dx + dy * dy + dz * dz < sigma2_) return true;
+    XY d = XY{q.x(), q.y()} - pxy;
+    d -= XY(Mask(d > half) & Mask(box));
+    d += XY(Mask(d < -half) & Mask(box));
+    const double dz = q.z() - pz;
+    const XY d2 = d * d;
+    if (d2[0] + d2[1] + dz * dz < sigma2_) return true;
   }
   return false;
 }
@@ -157,19 +164,29 @@ SweepCount MonteCarlo::runSweep(Random& shared_random, double step, double tempe
   // within max d of its own, so a neighbour whose reference distance is at least
   // σ + 2·max d + reach cannot overlap it (triangle inequality; the factor covers rounding).
   // Right after a rebuild that is the contact shell only, instead of the whole skin.
+  // The scan compares it with the float reference distances, so it is kept as the smallest float
+  // not below it: for a float r, r < that ⟺ r < the double, so the scan stops where it did.
   const auto cutFor = [&](double max_d) {
     const double cut = sigma_ + 2 * max_d + reach;
-    return cut * cut * (1 + 1e-9);
+    const double cut2_exact = cut * cut * (1 + 1e-9);
+    float cut2_float = static_cast<float>(cut2_exact);
+    if (static_cast<double>(cut2_float) < cut2_exact) cut2_float = std::nextafter(cut2_float, std::numeric_limits<float>::infinity());
+    return cut2_float;
   };
-  double cut2 = cutFor(max_displacement_);
+  float cut2 = cutFor(max_displacement_);
+  // The lists are rebuilt when the largest displacement since the build could let a trial reach
+  // past the skin; that only changes when a move sets a new largest displacement.
+  const auto listsStale = [&] { return !built_ || 2 * max_displacement_ + reach >= skin_; };
+  bool rebuild_due = lists && listsStale();
   // 53-bit uniform × n keeps the choice unbiased to far below anything measurable.
   // The product is non-negative, so truncation is the floor (and cheaper without SSE4.1).
   const auto drawMobile = [&] { return static_cast<std::size_t>(random.uniform() * n_mobile_real); };
   std::size_t mobile = drawMobile();
   for (std::size_t trial = 0; trial < n_mobile; ++trial) {
-    if (lists && (!built_ || 2 * max_displacement_ + reach >= skin_)) {
+    if (rebuild_due) {
       buildNeighbours(step);
       cut2 = cutFor(max_displacement_);
+      rebuild_due = listsStale();
     }
     const std::size_t self_mobile = mobile;
     const int self = n_base + static_cast<int>(self_mobile);
@@ -207,6 +224,7 @@ SweepCount MonteCarlo::runSweep(Random& shared_random, double step, double tempe
       max_displacement2_ = moved2;
       max_displacement_ = std::sqrt(moved2);
       cut2 = cutFor(max_displacement_);
+      rebuild_due = listsStale();
     }
   }
   shared_random = random;

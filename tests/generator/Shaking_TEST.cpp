@@ -307,6 +307,50 @@ TEST(MonteCarlo, CompressionAdaptsTheStepAndCreatesNoOverlap) {
   }
 }
 
+TEST(MonteCarlo, VerletListScanDecidesExactlyAsTheCellList) {
+  // The compression's list scan (sorted lists cut by reach, minimum image by lane masks) must
+  // accept and reject exactly the trials the plain cell-list test does: same random stream, same
+  // fixed step, so the two packings must agree bit for bit. A 4σ box puts most spheres within
+  // reach of a periodic edge, where the image shifts matter.
+  SequentialParameters sp;
+  sp.n = 200;
+  sp.box = {4.0, 4.0};
+  sp.seed = 5;
+  DepositResult deposit = runSequentialDeposit(sp);
+  CellList cells_seed(deposit.packing.box(), deposit.packing.sigma());
+  for (std::size_t i = 0; i < deposit.packing.size(); ++i)
+    cells_seed.insert(static_cast<int>(i), deposit.packing.position(static_cast<int>(i)));
+  expand(deposit.packing, cells_seed, 0.2, expansionOrigin(deposit.packing));
+  Packing with_lists = deposit.packing, with_cells = deposit.packing;
+  CellList cells_a = cells_seed, cells_b = cells_seed;
+  MonteCarlo a(with_lists, cells_a), b(with_cells, cells_b);
+  MonteCarloOptions options;
+  options.sweeps = 60;
+  options.adapt_step = false;
+  options.initial_step = 0.03;
+  Random ra(77), rb(77);
+  const CompressionReport report = a.compress(ra, options, options.initial_step);
+  SweepCount count;
+  for (int s = 0; s < options.sweeps; ++s) {
+    const SweepCount c = b.sweep(rb, options.initial_step, options.temperature);
+    count.trials += c.trials;
+    count.accepted += c.accepted;
+  }
+  EXPECT_EQ(report.moves.trials, count.trials);
+  EXPECT_EQ(report.moves.accepted, count.accepted);
+  EXPECT_GT(count.accepted, count.trials / 10) << "the test needs moves that are accepted";
+  EXPECT_LT(count.accepted, count.trials) << "and moves that are rejected";
+  std::size_t crossings = 0;
+  for (std::size_t i = deposit.packing.baseCount(); i < deposit.packing.size(); ++i) {
+    const int id = static_cast<int>(i);
+    ASSERT_EQ(with_lists.position(id), with_cells.position(id)) << "sphere " << id;
+    const Vec3 moved = with_lists.position(id) - deposit.packing.position(id);
+    if (std::abs(moved.x()) > 2 || std::abs(moved.y()) > 2) ++crossings;
+  }
+  EXPECT_GT(crossings, 0u) << "some spheres should have crossed a periodic edge";
+  EXPECT_EQ(ra.bits(), rb.bits()) << "both drew the same numbers";
+}
+
 TEST(MonteCarlo, MetropolisDecisionIsExactlyTheExpComparison) {
   // Grid over the compression's range and far beyond, plus u at and one ulp around exp(−x),
   // where a shortcut with a wrong bound or margin would disagree.

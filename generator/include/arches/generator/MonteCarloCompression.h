@@ -70,7 +70,7 @@ class MonteCarlo {
   // the overlap test then gives exactly the cell-list answer, so results do not depend on them.
   void buildNeighbours(double step);
   // Scans the list only up to reference distances below √cut2 (see runSweep).
-  bool overlapsNeighbour(std::size_t mobile, const Vec3& p, double cut2) const;
+  bool overlapsNeighbour(std::size_t mobile, const Vec3& p, float cut2) const;
   // Accepted moves leave the cell list behind (a cell lookup per move was a twentieth of the
   // compression); syncCells() moves every mobile sphere to its cell before the lists are rebuilt
   // and before sweep() or compress() return, so callers always see an exact cell list.
@@ -90,7 +90,12 @@ class MonteCarlo {
     int id;
     float reference_distance2;  // squared distance at the build, rounded down; ascending per list
   };
-  std::vector<std::uint32_t> first_;  // neighbours of mobile m: neighbours_[first_[m] .. first_[m + 1])
+  // The (x, y) of a separation as one SSE2/NEON register, and its lane masks (GCC/Clang vectors).
+  using XY = double __attribute__((vector_size(16)));
+  using Mask = long long __attribute__((vector_size(16)));
+  // Neighbours of mobile m: neighbours_[first_[m] .. first_[m + 1]), the last a sentinel (id −1,
+  // infinite distance) that ends every scan.
+  std::vector<std::uint32_t> first_;
   std::vector<Neighbour> neighbours_;
   std::vector<Vec3> reference_;      // mobile positions when the lists were built
   std::vector<std::pair<double, int>> by_distance_;  // scratch of buildNeighbours
