@@ -58,8 +58,16 @@ void DropAndRoll::collectContacts(int self, const Vec3& p, std::vector<Contact>&
   // Rejects on the squared distance first, with a margin far above rounding, so the square
   // root and the exact test below are only paid near contact.
   const double reject2 = reach * reach * (1 + 1e-9);
+  // Most candidates of the cells are out of reach; while p lies within half a box of it, so
+  // that every separation from a stored (wrapped) centre is within 1.5 box sides, they are
+  // rejected branch-free first, with a wider margin still; the survivors take the exact path.
+  const Box& box = packing_.box();
+  const bool near_box = std::abs(p.x() - box.lx / 2) < box.lx && std::abs(p.y() - box.ly / 2) < box.ly;
+  const PeriodicXY period(box);
+  const double prefilter2 = reject2 * (1 + 1e-6);
   cells_.forEachNear(p, reach, [&](int id) {
     if (id == self) return;
+    if (near_box && squaredSeparationNear(packing_.position(id), p, period) > prefilter2) return;
     const Vec3 q = packing_.imageNear(packing_.position(id), p);
     const Vec3 d = p - q;
     if (d.squaredNorm() > reject2) return;
@@ -262,7 +270,14 @@ DropAndRoll::Segment DropAndRoll::roll(int self, const Vec3& p, std::span<const 
     const Vec3 mid = (start + end) / 2;
     const double arc_reach = (end - start).norm() / 2 * (1 + 1e-9) + sigma_ + tolerance_ * 2;
     const double arc_reject2 = arc_reach * arc_reach;
+    // Within arc reach of mid there is at most one image of a sphere, the one nearest mid, so
+    // candidates whose nearest image is out of arc reach can go first, branch-free (see
+    // collectContacts); the margin leaves the exact tests below to decide the rest.
+    const bool near_box = std::abs(mid.x() - box.lx / 2) < box.lx && std::abs(mid.y() - box.ly / 2) < box.ly;
+    const PeriodicXY period(box);
+    const double prefilter2 = arc_reject2 * (1 + 1e-6);
     cells_.forEachNear(mid, arc_reach, [&](int id) {
+      if (near_box && squaredSeparationNear(packing_.position(id), mid, period) > prefilter2) return;
       if (id == self || on_path(id)) return;
       const Vec3 q0 = packing_.imageNear(packing_.position(id), path.centre);
       if ((q0 - mid).squaredNorm() <= arc_reject2 && (q0 - path.centre).squaredNorm() <= reject2) consider(id, q0);

@@ -75,7 +75,8 @@ void MonteCarlo::buildNeighbours(double step) {
   const std::size_t n_base = packing_.baseCount(), n_mobile = packing_.mobileCount();
   // A skin of a few steps keeps rebuilds to every few tens of sweeps at the adapted steps.
   skin_ = 0.3 * sigma_ + 4 * std::sqrt(3.0) * step * sigma_;
-  const double reach = sigma_ + skin_, reach2 = reach * reach;
+  const double reach = sigma_ + skin_, reach2 = reach * reach, reach2_margin = reach2 * (1 + 1e-6);
+  const PeriodicXY period(packing_.box());
   first_.assign(n_mobile + 1, 0);
   neighbours_.clear();
   reference_.resize(n_mobile);
@@ -87,6 +88,9 @@ void MonteCarlo::buildNeighbours(double step) {
     by_distance_.clear();
     cells_.forEachNear(p, reach, [&](int j) {
       if (j == id) return;
+      // Most candidates of the cells lie beyond reach: reject those branch-free first, with a
+      // margin far above rounding; the survivors get the exact distance the list keeps.
+      if (squaredSeparationNear(packing_.position(j), p, period) > reach2_margin) return;
       const double d2 = packing_.minimumImage(packing_.position(j) - p).squaredNorm();
       if (d2 <= reach2) by_distance_.emplace_back(d2, j);
     });
@@ -111,27 +115,13 @@ void MonteCarlo::buildNeighbours(double step) {
 
 inline bool MonteCarlo::overlapsNeighbour(std::size_t m, const Vec3& p, float cut2) const {
   // Stored positions are wrapped into the box and p is within a step of one, so every
-  // separation lies within (−1.5 L, 1.5 L): one conditional shift gives the minimum image. x and
-  // y go together through a two-lane vector, the shifts as masks instead of branches: whether a
-  // neighbour lies across the periodic edge is a coin toss for spheres near it, and these were
-  // the scan's worst-predicted branches. The values are oneBoxImage's (a shift of 0 changes
-  // nothing, and the sum keeps its order), so the decisions are the same bit for bit.
-  const XY box{packing_.box().lx, packing_.box().ly};
-  const XY half = box / 2;
-  const XY pxy{p.x(), p.y()};
-  const double pz = p.z();
+  // separation lies within (−1.5 L, 1.5 L), as squaredSeparationNear needs.
+  const PeriodicXY period(packing_.box());
   // The list ends in a sentinel whose reference distance is infinite, so the reach test alone
   // ends the scan: the list is sorted by reference distance, and from there on nothing can be
   // reached.
-  for (const Neighbour* k = neighbours_.data() + first_[m]; k->reference_distance2 < cut2; ++k) {
-    const Vec3& q = packing_.position(k->id);
-    XY d = XY{q.x(), q.y()} - pxy;
-    d -= XY(Mask(d > half) & Mask(box));
-    d += XY(Mask(d < -half) & Mask(box));
-    const double dz = q.z() - pz;
-    const XY d2 = d * d;
-    if (d2[0] + d2[1] + dz * dz < sigma2_) return true;
-  }
+  for (const Neighbour* k = neighbours_.data() + first_[m]; k->reference_distance2 < cut2; ++k)
+    if (squaredSeparationNear(packing_.position(k->id), p, period) < sigma2_) return true;
   return false;
 }
 

@@ -90,9 +90,6 @@ class MonteCarlo {
     int id;
     float reference_distance2;  // squared distance at the build, rounded down; ascending per list
   };
-  // The (x, y) of a separation as one SSE2/NEON register, and its lane masks (GCC/Clang vectors).
-  using XY = double __attribute__((vector_size(16)));
-  using Mask = long long __attribute__((vector_size(16)));
   // Neighbours of mobile m: neighbours_[first_[m] .. first_[m + 1]), the last a sentinel (id −1,
   // infinite distance) that ends every scan.
   std::vector<std::uint32_t> first_;

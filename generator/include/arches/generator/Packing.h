@@ -39,6 +39,31 @@ inline double oneBoxImage(double d, double l, double half) {
   return d;
 }
 
+// The periodic x and y of a box as two-lane vectors (GCC/Clang vector extensions: one SSE2 or NEON
+// register), for squaredSeparationNear.
+struct PeriodicXY {
+  using Lanes = double __attribute__((vector_size(16)));
+  using Mask = long long __attribute__((vector_size(16)));
+  Lanes side, half;
+  explicit PeriodicXY(const Box& box) : side{box.lx, box.ly}, half{box.lx / 2, box.ly / 2} {}
+};
+
+// |minimum image of q − p|² when the x and y separations lie in (−1.5 l, 1.5 l), as oneBoxImage
+// assumes, with x and y shifted together by lane masks instead of branches: whether a neighbour
+// lies across the periodic edge is a coin toss for spheres near it, and those branches were the
+// worst-predicted of the neighbour loops. The shifted values are oneBoxImage's (a shift by 0
+// changes nothing), summed as (x² + y²) + z².
+inline double squaredSeparationNear(const Vec3& q, const Vec3& p, const PeriodicXY& period) {
+  using Lanes = PeriodicXY::Lanes;
+  using Mask = PeriodicXY::Mask;
+  Lanes d = Lanes{q.x(), q.y()} - Lanes{p.x(), p.y()};
+  d -= Lanes(Mask(d > period.half) & Mask(period.side));
+  d += Lanes(Mask(d < -period.half) & Mask(period.side));
+  const double dz = q.z() - p.z();
+  const Lanes d2 = d * d;
+  return d2[0] + d2[1] + dz * dz;
+}
+
 class Packing {
  public:
   // Throws InvalidGeometry unless σ > 0 and both box sides are at least 2σ (below that a
