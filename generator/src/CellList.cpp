@@ -1,6 +1,7 @@
 // CellList: periodic column grid with a z extent that grows as spheres are inserted higher.
 #include "arches/generator/CellList.h"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -48,7 +49,9 @@ std::size_t CellList::cellOf(const Vec3& p) {
   const int layer = layerOf(p.z());
   if (static_cast<std::size_t>(layer) >= layers_) {
     layers_ = static_cast<std::size_t>(layer) + 1;
-    cells_.resize(layers_ * static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_));
+    const std::size_t cells = layers_ * static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
+    counts_.resize(cells, 0);
+    slots_.resize(cells * static_cast<std::size_t>(capacity_), -1);
   }
   auto column = [](double x, double width, int n) {
     long long i = static_cast<long long>(std::floor(x / width)) % n;
@@ -62,6 +65,16 @@ bool CellList::contains(int id) const {
   return id >= 0 && static_cast<std::size_t>(id) < cell_of_.size() && cell_of_[static_cast<std::size_t>(id)] >= 0;
 }
 
+void CellList::growCapacity() {
+  // Only reached if spheres overlap far beyond any tolerance; kept so that nothing is ever lost.
+  const auto old = static_cast<std::size_t>(capacity_), now = 2 * old;
+  std::vector<int> grown(counts_.size() * now, -1);
+  for (std::size_t c = 0; c < counts_.size(); ++c)
+    std::copy_n(slots_.begin() + static_cast<std::ptrdiff_t>(c * old), counts_[c], grown.begin() + static_cast<std::ptrdiff_t>(c * now));
+  slots_ = std::move(grown);
+  capacity_ = static_cast<int>(now);
+}
+
 void CellList::insert(int id, const Vec3& p) {
   if (id < 0) throw std::invalid_argument("cell list: negative sphere id " + std::to_string(id));
   if (contains(id)) throw std::invalid_argument("cell list: sphere " + std::to_string(id) + " is already stored");
@@ -72,21 +85,24 @@ void CellList::insert(int id, const Vec3& p) {
     slot_of_.resize(uid + 1, -1);
   }
   const std::size_t cell = cellOf(p);
+  if (counts_[cell] == capacity_) growCapacity();
+  const int slot = counts_[cell]++;
   cell_of_[uid] = static_cast<long long>(cell);
-  slot_of_[uid] = static_cast<int>(cells_[cell].size());
-  cells_[cell].push_back(id);
+  slot_of_[uid] = slot;
+  slots_[cell * static_cast<std::size_t>(capacity_) + static_cast<std::size_t>(slot)] = id;
   ++count_;
 }
 
 void CellList::remove(int id) {
   if (!contains(id)) throw std::invalid_argument("cell list: sphere " + std::to_string(id) + " is not stored");
   const auto uid = static_cast<std::size_t>(id);
-  auto& cell = cells_[static_cast<std::size_t>(cell_of_[uid])];
+  const auto cell = static_cast<std::size_t>(cell_of_[uid]);
+  int* first = slots_.data() + cell * static_cast<std::size_t>(capacity_);
   const int slot = slot_of_[uid];
-  const int last = cell.back();
-  cell[static_cast<std::size_t>(slot)] = last;
+  const int last = first[--counts_[cell]];
+  first[slot] = last;
   slot_of_[static_cast<std::size_t>(last)] = slot;
-  cell.pop_back();
+  first[counts_[cell]] = -1;
   cell_of_[uid] = -1;
   slot_of_[uid] = -1;
   --count_;

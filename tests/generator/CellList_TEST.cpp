@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <random>
 #include <set>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -59,6 +60,34 @@ TEST(CellList, PeriodicSeamAndSmallBox) {
   cells.insert(1, Vec3(0.01, 1.99, 0.5));
   const auto found = near(cells, Vec3(0.0, 0.0, 0.5), 1.0);
   EXPECT_EQ(found, (std::set<int>{0, 1}));
+}
+
+TEST(CellList, CrowdedCellsGrowAndSearchesKeepTheirOrder) {
+  // A cell holds eight ids before its storage doubles (more only when spheres overlap). Past
+  // that, and with radii whose cell blocks exceed the gather buffer, every id must still be
+  // found once, and the visiting order must stay insertion order with swap-on-remove.
+  const Box box{6.0, 6.0};
+  CellList cells(box, 1.0);
+  std::vector<int> expected;
+  for (int id = 0; id < 20; ++id) {
+    cells.insert(id, Vec3(2.5, 2.5, 3.5));  // one cell
+    expected.push_back(id);
+  }
+  cells.insert(20, Vec3(5.9, 0.1, 0.2));  // elsewhere, across the seam from (0, 0)
+  std::vector<int> order;
+  cells.forEachInLayer(3, Vec3(2.5, 2.5, 3.5), 0.4, [&](int id) { order.push_back(id); });
+  EXPECT_EQ(order, expected);
+  cells.remove(3);  // the last id (19) takes its slot
+  expected[3] = 19;
+  expected.pop_back();
+  order.clear();
+  cells.forEachNear(Vec3(2.5, 2.5, 3.5), 0.4, [&](int id) { order.push_back(id); });
+  EXPECT_EQ(order, expected);
+  // Small and large searches (the large one spans every cell: the buffer is not used).
+  EXPECT_EQ(near(cells, Vec3(0.0, 0.0, 0.0), 0.5), (std::set<int>{20}));
+  const auto all = near(cells, Vec3(3.0, 3.0, 3.0), 10.0);
+  EXPECT_EQ(all.size(), 20u);
+  EXPECT_FALSE(all.count(3));
 }
 
 TEST(CellList, LargeHeightsAndBelowZero) {

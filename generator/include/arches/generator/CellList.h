@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstring>
 #include <vector>
 
 #include "arches/generator/Packing.h"
@@ -38,7 +39,7 @@ class CellList {
     int ix[kMaxSpan], iy[kMaxSpan];
     const int nxs = columnRange(p.x(), radius, cx_, nx_, ix);
     const int nys = columnRange(p.y(), radius, cy_, ny_, iy);
-    visitColumns(layer, ix, nxs, iy, nys, f);
+    visitColumns(layer, layer, ix, nxs, iy, nys, f);
   }
 
   template <class F>
@@ -51,16 +52,44 @@ class CellList {
     int ix[kMaxSpan], iy[kMaxSpan];
     const int nxs = columnRange(p.x(), radius, cx_, nx_, ix);
     const int nys = columnRange(p.y(), radius, cy_, ny_, iy);
-    for (int k = lo; k <= hi; ++k) visitColumns(k, ix, nxs, iy, nys, f);
+    visitColumns(lo, hi, ix, nxs, iy, nys, f);
   }
 
  private:
   static constexpr int kMaxSpan = 64;
+  // Slots per cell before the storage doubles: a cell at least σ wide holds at most 8 centres
+  // of non-overlapping spheres (the cube's corners), so at these densities it never grows.
+  static constexpr int kInitialCapacity = 8;
+  // Room for the ids gathered from a block of cells, one cell's slots of overshoot included.
+  static constexpr int kGatherRoom = 1024;
+  // Calls f(id) for every id in layers lo..hi of the given columns, layer by layer, y, then x,
+  // each cell in slot order. A cell holds 0–3 spheres at random, so looping cell by cell made
+  // every loop exit a coin toss (the most mispredicted branches of the drop and roll's searches);
+  // instead each cell's whole slot block is copied into a buffer and the write position advances
+  // by its count, without a branch, and then one loop runs over the gathered ids.
   template <class F>
-  void visitColumns(int layer, const int* ix, int nxs, const int* iy, int nys, F& f) const {
-    for (int b = 0; b < nys; ++b)
-      for (int a = 0; a < nxs; ++a)
-        for (int id : cells_[cellIndex(ix[a], iy[b], layer)]) f(id);
+  void visitColumns(int lo, int hi, const int* ix, int nxs, const int* iy, int nys, F& f) const {
+    const long long cells = static_cast<long long>(hi - lo + 1) * nxs * nys;
+    if (capacity_ == kInitialCapacity && (cells + 1) * kInitialCapacity <= kGatherRoom) {
+      int gathered[kGatherRoom];
+      int n = 0;
+      for (int k = lo; k <= hi; ++k)
+        for (int b = 0; b < nys; ++b)
+          for (int a = 0; a < nxs; ++a) {
+            const std::size_t c = cellIndex(ix[a], iy[b], k);
+            std::memcpy(gathered + n, slots_.data() + c * kInitialCapacity, sizeof(int) * kInitialCapacity);
+            n += counts_[c];
+          }
+      for (int i = 0; i < n; ++i) f(gathered[i]);
+      return;
+    }
+    for (int k = lo; k <= hi; ++k)
+      for (int b = 0; b < nys; ++b)
+        for (int a = 0; a < nxs; ++a) {
+          const std::size_t c = cellIndex(ix[a], iy[b], k);
+          const int* first = slots_.data() + c * static_cast<std::size_t>(capacity_);
+          for (int i = 0; i < counts_[c]; ++i) f(first[i]);
+        }
   }
   // Distinct periodic column indices covering [x - r, x + r]; returns how many.
   static int columnRange(double x, double r, double width, int n, int* out);
@@ -69,13 +98,18 @@ class CellList {
                static_cast<std::size_t>(nx_) + static_cast<std::size_t>(ix);
   }
   std::size_t cellOf(const Vec3& p);
+  void growCapacity();
 
   Box box_;
   int nx_, ny_;
   double cx_, cy_, cz_;
   std::size_t layers_ = 0;
   std::size_t count_ = 0;
-  std::vector<std::vector<int>> cells_;
+  // Cell c's ids are slots_[c·capacity_ .. c·capacity_ + counts_[c]), in insertion order except
+  // that a removal moves the cell's last id into the hole.
+  int capacity_ = kInitialCapacity;
+  std::vector<int> slots_;
+  std::vector<int> counts_;
   // Where each id sits: its cell and its slot inside the cell (for O(1) removal).
   std::vector<long long> cell_of_;
   std::vector<int> slot_of_;
