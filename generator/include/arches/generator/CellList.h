@@ -57,8 +57,8 @@ class CellList {
 
  private:
   static constexpr int kMaxSpan = 64;
-  // Slots per cell before the storage doubles: a cell at least σ wide holds at most 8 centres
-  // of non-overlapping spheres (the cube's corners), so at these densities it never grows.
+  // Slots per cell before the storage doubles: a cell of side σ holds at most 8 centres of
+  // non-overlapping spheres (the cube's corners), and the packings' cells (≈ σ) hold 0–3.
   static constexpr int kInitialCapacity = 8;
   // Room for the ids gathered from a block of cells, one cell's slots of overshoot included.
   static constexpr int kGatherRoom = 1024;
