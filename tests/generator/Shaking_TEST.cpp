@@ -89,6 +89,13 @@ std::filesystem::path scratch(const std::string& name) {
   return dir / name;
 }
 
+// A cell list holding every sphere of the packing, as the shaking stages keep it.
+CellList cellsOf(const Packing& packing) {
+  CellList cells(packing.box(), packing.sigma());
+  for (std::size_t i = 0; i < packing.size(); ++i) cells.insert(static_cast<int>(i), packing.position(static_cast<int>(i)));
+  return cells;
+}
+
 }  // namespace
 
 TEST(Shaking, EveryEmittedConfigurationSatisfiesTheInvariants) {
@@ -244,8 +251,7 @@ TEST(ShakingDropAndRoll, EnergyNeverRisesAndEveryTurnLowersItsMover) {
   sp.seed = 8;
   DepositResult deposit = runSequentialDeposit(sp);
   Packing& packing = deposit.packing;
-  CellList cells(packing.box(), packing.sigma());
-  for (std::size_t i = 0; i < packing.size(); ++i) cells.insert(static_cast<int>(i), packing.position(static_cast<int>(i)));
+  CellList cells = cellsOf(packing);
   expand(packing, cells, 0.2, expansionOrigin(packing));
   MonteCarlo mc(packing, cells);
   Random random(11);
@@ -287,8 +293,7 @@ TEST(MonteCarlo, CompressionAdaptsTheStepAndCreatesNoOverlap) {
   sp.seed = 9;
   DepositResult deposit = runSequentialDeposit(sp);
   Packing& packing = deposit.packing;
-  CellList cells(packing.box(), packing.sigma());
-  for (std::size_t i = 0; i < packing.size(); ++i) cells.insert(static_cast<int>(i), packing.position(static_cast<int>(i)));
+  CellList cells = cellsOf(packing);
   expand(packing, cells, 0.3, expansionOrigin(packing));
   const double expanded = potentialEnergy(packing);
   MonteCarlo mc(packing, cells);
@@ -317,9 +322,7 @@ TEST(MonteCarlo, VerletListScanDecidesExactlyAsTheCellList) {
   sp.box = {4.0, 4.0};
   sp.seed = 5;
   DepositResult deposit = runSequentialDeposit(sp);
-  CellList cells_seed(deposit.packing.box(), deposit.packing.sigma());
-  for (std::size_t i = 0; i < deposit.packing.size(); ++i)
-    cells_seed.insert(static_cast<int>(i), deposit.packing.position(static_cast<int>(i)));
+  CellList cells_seed = cellsOf(deposit.packing);
   expand(deposit.packing, cells_seed, 0.2, expansionOrigin(deposit.packing));
   Packing with_lists = deposit.packing, with_cells = deposit.packing;
   CellList cells_a = cells_seed, cells_b = cells_seed;
