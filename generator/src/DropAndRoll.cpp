@@ -62,8 +62,8 @@ void DropAndRoll::collectContacts(int self, const Vec3& p, std::vector<Contact>&
   // that every separation from a stored (wrapped) centre is within 1.5 box sides, they are
   // rejected branch-free first, with a wider margin still; the survivors take the exact path.
   const Box& box = packing_.box();
-  const bool near_box = std::abs(p.x() - box.lx / 2) < box.lx && std::abs(p.y() - box.ly / 2) < box.ly;
   const PeriodicXY period(box);
+  const bool near_box = period.servesPoint(p);
   const double prefilter2 = reject2 * (1 + 1e-6);
   cells_.forEachNear(p, reach, [&](int id) {
     if (id == self) return;
@@ -273,8 +273,8 @@ DropAndRoll::Segment DropAndRoll::roll(int self, const Vec3& p, std::span<const 
     // Within arc reach of mid there is at most one image of a sphere, the one nearest mid, so
     // candidates whose nearest image is out of arc reach can go first, branch-free (see
     // collectContacts); the margin leaves the exact tests below to decide the rest.
-    const bool near_box = std::abs(mid.x() - box.lx / 2) < box.lx && std::abs(mid.y() - box.ly / 2) < box.ly;
     const PeriodicXY period(box);
+    const bool near_box = period.servesPoint(mid);
     const double prefilter2 = arc_reject2 * (1 + 1e-6);
     cells_.forEachNear(mid, arc_reach, [&](int id) {
       if (near_box && squaredSeparationNear(packing_.position(id), mid, period) > prefilter2) return;

@@ -46,6 +46,11 @@ struct PeriodicXY {
   using Mask = long long __attribute__((vector_size(16)));
   Lanes side, half;
   explicit PeriodicXY(const Box& box) : side{box.lx, box.ly}, half{box.lx / 2, box.ly / 2} {}
+  // True if p lies within half a box of it in x and y, so that p's separation from any stored
+  // (wrapped) centre is within the 1.5 sides squaredSeparationNear needs.
+  bool servesPoint(const Vec3& p) const {
+    return std::abs(p.x() - half[0]) < side[0] && std::abs(p.y() - half[1]) < side[1];
+  }
 };
 
 // |minimum image of q − p|² when the x and y separations lie in (−1.5 l, 1.5 l), as oneBoxImage
