@@ -24,6 +24,10 @@ usage: scripts/paper-runs.sh [options]
   --amplitudes LIST    comma-separated generator presets (default phi0.560,phi0.580,phi0.595)
   --tag TAG            run-id prefix (default: the preset name)
   --parallel N         shaking runs generated at once (default 1; the machine is shared)
+  --cores N            of those, how many compute at any moment (default: the CPUs, nproc); the
+                       others wait stopped, and the ones computing are those with the most CPU
+                       work left, so that all of them end together instead of the dearest one
+                       ending alone on one core
   --workers N          analyzer workers (default 2)
   --nice N             niceness of the generator runs (default 10)
   --figures DIR        afterwards draw the figures into DIR with figures/plot_paper.py
@@ -42,7 +46,7 @@ PARTIAL=0
 declare -A SET=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
-    --preset|--data-dir|--db|--bin-dir|--equilibrate|--configs|--sample-every|--n|--lx|--ly|--seed|--amplitudes|--tag|--parallel|--workers|--nice|--figures)
+    --preset|--data-dir|--db|--bin-dir|--equilibrate|--configs|--sample-every|--n|--lx|--ly|--seed|--amplitudes|--tag|--parallel|--cores|--workers|--nice|--figures)
       [[ $# -ge 2 ]] || die "$1 needs a value"
       if [[ "$1" == --preset ]]; then PRESET=$2; else SET[${1#--}]=$2; fi
       shift 2 ;;
@@ -62,16 +66,16 @@ EQUILIBRATE=${SET[equilibrate]:-$EQUILIBRATE}; CONFIGS=${SET[configs]:-$CONFIGS}
 SAMPLE_EVERY=${SET[sample-every]:-$SAMPLE_EVERY}
 AMPLITUDES=${SET[amplitudes]:-phi0.560,phi0.580,phi0.595}
 TAG=${SET[tag]:-$PRESET}
-PARALLEL=${SET[parallel]:-1}; WORKERS=${SET[workers]:-2}; NICE=${SET[nice]:-10}
+PARALLEL=${SET[parallel]:-1}; CORES=${SET[cores]:-$(nproc)}; WORKERS=${SET[workers]:-2}; NICE=${SET[nice]:-10}
 DATA=${SET[data-dir]:-$ROOT/data/$TAG}
 mkdir -p "$DATA"
 DATA=$(cd "$DATA" && pwd)
 DB=${SET[db]:-$DATA/arches.db}
 FIGURES=${SET[figures]:-}
-for v in N EQUILIBRATE CONFIGS SAMPLE_EVERY SEED PARALLEL WORKERS; do
+for v in N EQUILIBRATE CONFIGS SAMPLE_EVERY SEED PARALLEL CORES WORKERS; do
   [[ "${!v}" =~ ^[0-9]+$ ]] || die "--${v,,} '${!v}' is not a non-negative integer"
 done
-(( N > 0 && CONFIGS > 0 && SAMPLE_EVERY > 0 && PARALLEL > 0 && WORKERS > 0 )) || die "n, configs, sample-every, parallel and workers must be positive"
+(( N > 0 && CONFIGS > 0 && SAMPLE_EVERY > 0 && PARALLEL > 0 && CORES > 0 && WORKERS > 0 )) || die "n, configs, sample-every, parallel, cores and workers must be positive"
 
 BIN=${SET[bin-dir]:-${ARCHES_BIN_DIR:-}}
 find_bin() {  # $1 = executable, $2 = its build subdirectory
@@ -110,7 +114,7 @@ CHILDREN=()
 LAST_PROGRESS=$SECONDS
 cleanup() {
   local pid
-  for pid in "${CHILDREN[@]}"; do kill -TERM "$pid" 2>/dev/null || true; done
+  for pid in "${CHILDREN[@]}"; do kill -TERM "$pid" 2>/dev/null || true; kill -CONT "$pid" 2>/dev/null || true; done
   for pid in "${CHILDREN[@]}"; do wait "$pid" 2>/dev/null || true; done
   if [[ -n "${RUNTIME:-}" ]]; then rm -rf "$RUNTIME"; fi
 }
@@ -122,8 +126,91 @@ progress() {  # one line per running shaking job: its latest progress line
   for name in "${!JOBS[@]}"; do
     local line
     line=$(grep -E '\] cycle [0-9]+/' "$DATA/$name.log" 2>/dev/null | tail -n 1 | sed -E 's/^\[[^]]*\] \[[^]]*\] //') || true
-    log "  $name: ${line:-starting}"
+    log "  $name: ${line:-starting}${WAITING[$name]:+ (waiting: the other runs have more CPU work left)}"
   done
+}
+
+# --- keeping every core busy to the end ------------------------------------------------------------
+# Runs sharing the cores evenly end one after another, and the dearest then computes alone while a
+# core idles: the data set's wall clock becomes its cost plus a share of the others' instead of half
+# of the total. So when more runs are going than CORES, only CORES of them compute and the others
+# wait stopped (SIGSTOP, which leaves every byte of their output as it would have been), and the
+# ones computing are those with the most CPU work left. That is longest-remaining-time-first, which
+# on identical cores ends all runs together whenever none costs more than the total's share.
+# A run's work left is its cycles to go times its CPU time per cycle over its last minute of CPU;
+# a running run keeps its core unless a waiting one has HYSTERESIS_TICKS more work left, so that
+# two runs sharing a core swap every few seconds, not on every poll.
+CLOCK_TICKS=$(getconf CLK_TCK)
+PLANNED_CYCLES=$((EQUILIBRATE + CONFIGS * SAMPLE_EVERY))
+HYSTERESIS_TICKS=$((5 * CLOCK_TICKS))
+declare -A WINDOW_TICKS=() WINDOW_CYCLES=() TICKS_PER_KCYCLE=() WAITING=()
+
+cpu_ticks() {  # $1 = pid: its user + system CPU time in clock ticks (empty once it is gone)
+  local stat
+  stat=$(cat "/proc/$1/stat" 2>/dev/null) || return 0
+  stat=${stat##*) }          # the fields after the command name, from field 3 (state) on
+  read -r -a stat <<< "$stat"
+  echo $(( stat[11] + stat[12] ))   # fields 14 (utime) and 15 (stime)
+}
+
+cycles_done() {  # $1 = name: the cycles its per-cycle CSV holds (one row each, after the header)
+  local rows
+  rows=$(wc -l < "$DATA/$1.pb.cycles.csv" 2>/dev/null) || rows=0
+  echo $(( rows > 0 ? rows - 1 : 0 ))
+}
+
+# Sets WORK_LEFT to $1's CPU ticks still to go, or to -1 while that is not known yet: until it has
+# used a second of CPU (a resumed run first cuts its CSV back to the checkpoint) and run 3 cycles.
+work_left() {
+  local name=$1 ticks cycles
+  WORK_LEFT=-1
+  ticks=$(cpu_ticks "${JOBS[$name]}")
+  [[ -n "$ticks" ]] && (( ticks >= CLOCK_TICKS )) || return 0
+  cycles=$(cycles_done "$name")
+  if [[ -z "${WINDOW_TICKS[$name]:-}" ]]; then WINDOW_TICKS[$name]=$ticks WINDOW_CYCLES[$name]=$cycles; fi
+  local used=$((ticks - WINDOW_TICKS[$name])) run=$((cycles - WINDOW_CYCLES[$name]))
+  if (( used >= 60 * CLOCK_TICKS && run > 0 )); then
+    TICKS_PER_KCYCLE[$name]=$((1000 * used / run)) WINDOW_TICKS[$name]=$ticks WINDOW_CYCLES[$name]=$cycles
+  fi
+  local rate=${TICKS_PER_KCYCLE[$name]:-}
+  if [[ -z "$rate" ]]; then
+    (( run >= 3 )) || return 0
+    rate=$((1000 * used / run))
+  fi
+  WORK_LEFT=$(( (PLANNED_CYCLES > cycles ? PLANNED_CYCLES - cycles : 0) * rate / 1000 ))
+}
+
+balance() {
+  local name
+  if (( ${#JOBS[@]} <= CORES )); then
+    for name in "${!WAITING[@]}"; do kill -CONT "${JOBS[$name]}" 2>/dev/null || true; unset "WAITING[$name]"; done
+    return
+  fi
+  local ranked=() left known=1
+  declare -A LEFT=()
+  for name in "${!JOBS[@]}"; do
+    work_left "$name"
+    (( WORK_LEFT >= 0 )) || known=0
+    LEFT[$name]=$WORK_LEFT
+    left=$WORK_LEFT
+    [[ -n "${WAITING[$name]:-}" ]] || left=$((left + HYSTERESIS_TICKS))
+    ranked+=("$left $name")
+  done
+  (( known )) || return 0   # not every run's cost is known yet: they keep computing as they are
+  local rank=0 changes=()
+  while read -r left name; do
+    if (( rank < CORES )); then
+      if [[ -n "${WAITING[$name]:-}" ]]; then
+        kill -CONT "${JOBS[$name]}" 2>/dev/null || true; unset "WAITING[$name]"
+        changes+=("$name computes ($((LEFT[$name] / CLOCK_TICKS)) CPU-s left)")
+      fi
+    elif [[ -z "${WAITING[$name]:-}" ]]; then
+      kill -STOP "${JOBS[$name]}" 2>/dev/null || true; WAITING[$name]=1
+      changes+=("$name waits ($((LEFT[$name] / CLOCK_TICKS)) CPU-s left)")
+    fi
+    rank=$((rank + 1))
+  done < <(printf '%s\n' "${ranked[@]}" | sort -k1,1nr -k2,2)
+  if (( ${#changes[@]} > 0 )); then log "cores: $(printf '%s, ' "${changes[@]}" | sed 's/, $//')"; fi
 }
 
 wait_for_slot() {  # $1 = how many jobs may stay running
@@ -138,9 +225,10 @@ wait_for_slot() {  # $1 = how many jobs may stay running
         else
           die "$name failed (exit $?); see $DATA/$name.log"
         fi
-        unset "JOBS[$name]"
+        unset "JOBS[$name]" "WAITING[$name]" "WINDOW_TICKS[$name]" "WINDOW_CYCLES[$name]" "TICKS_PER_KCYCLE[$name]"
       fi
     done
+    balance
     (( ${#JOBS[@]} > $1 )) || break
     sleep 1
     if (( SECONDS - LAST_PROGRESS >= 30 )); then progress; LAST_PROGRESS=$SECONDS; fi

@@ -316,6 +316,36 @@ class RunsScript(unittest.TestCase):
                     for t in ("runs", "configurations", "analyses", "configuration_results", "bridges", "spheres")]
 
 
+@unittest.skipUnless(os.environ.get("ARCHES_GENERATOR"), "needs the executables (run through ctest)")
+class CoreBalancing(unittest.TestCase):
+    """--cores 1 with three runs going: one computes, the others wait stopped, and the files written
+    are byte for byte those of runs that never waited."""
+
+    def test_waiting_runs_write_the_same_files(self):
+        base = [str(ROOT / "scripts" / "paper-runs.sh"), "--preset", "small", "--n", "1000", "--equilibrate", "50",
+                "--configs", "3", "--sample-every", "50", "--parallel", "3"]
+        with tempfile.TemporaryDirectory(prefix="paper-runs-cores-") as tmp:
+            tmp = Path(tmp)
+            free = subprocess.run(base + ["--cores", "3", "--data-dir", str(tmp / "free")],
+                                  capture_output=True, text=True, timeout=120)
+            self.assertEqual(free.returncode, 0, free.stderr)
+            self.assertNotIn(" waits (", free.stdout)
+            one = subprocess.run(base + ["--cores", "1", "--data-dir", str(tmp / "one")],
+                                 capture_output=True, text=True, timeout=120)
+            self.assertEqual(one.returncode, 0, one.stderr)
+            self.assertIn(" waits (", one.stdout)
+            for preset in ("phi0.560", "phi0.580", "phi0.595"):
+                for suffix in (".pb", ".pb.cycles.csv"):
+                    self.assertEqual((tmp / "one" / (preset + suffix)).read_bytes(),
+                                     (tmp / "free" / (preset + suffix)).read_bytes(), preset + suffix)
+
+    def test_cores_must_be_positive(self):
+        done = subprocess.run([str(ROOT / "scripts" / "paper-runs.sh"), "--cores", "0"],
+                              capture_output=True, text=True, timeout=60)
+        self.assertEqual(done.returncode, 2)
+        self.assertIn("cores", done.stderr)
+
+
 class Cli(unittest.TestCase):
     def run_tool(self, *args):
         return subprocess.run([sys.executable, str(TOOL), *args], capture_output=True, text=True, timeout=60)
