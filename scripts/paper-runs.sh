@@ -28,6 +28,7 @@ usage: scripts/paper-runs.sh [options]
                        others wait stopped, and the ones computing are those with the most CPU
                        work left, so that all of them end together instead of the dearest one
                        ending alone on one core
+  --balance-every S    seconds between those decisions (default 10)
   --workers N          analyzer workers (default 2)
   --nice N             niceness of the generator runs (default 10)
   --figures DIR        afterwards draw the figures into DIR with figures/plot_paper.py
@@ -46,7 +47,7 @@ PARTIAL=0
 declare -A SET=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
-    --preset|--data-dir|--db|--bin-dir|--equilibrate|--configs|--sample-every|--n|--lx|--ly|--seed|--amplitudes|--tag|--parallel|--cores|--workers|--nice|--figures)
+    --preset|--data-dir|--db|--bin-dir|--equilibrate|--configs|--sample-every|--n|--lx|--ly|--seed|--amplitudes|--tag|--parallel|--cores|--balance-every|--workers|--nice|--figures)
       [[ $# -ge 2 ]] || die "$1 needs a value"
       if [[ "$1" == --preset ]]; then PRESET=$2; else SET[${1#--}]=$2; fi
       shift 2 ;;
@@ -66,14 +67,15 @@ EQUILIBRATE=${SET[equilibrate]:-$EQUILIBRATE}; CONFIGS=${SET[configs]:-$CONFIGS}
 SAMPLE_EVERY=${SET[sample-every]:-$SAMPLE_EVERY}
 AMPLITUDES=${SET[amplitudes]:-phi0.560,phi0.580,phi0.595}
 TAG=${SET[tag]:-$PRESET}
-PARALLEL=${SET[parallel]:-1}; CORES=${SET[cores]:-$(nproc)}; WORKERS=${SET[workers]:-2}; NICE=${SET[nice]:-10}
+PARALLEL=${SET[parallel]:-1}; CORES=${SET[cores]:-$(nproc)}; BALANCE_EVERY=${SET[balance-every]:-10}; WORKERS=${SET[workers]:-2}; NICE=${SET[nice]:-10}
 DATA=${SET[data-dir]:-$ROOT/data/$TAG}
 mkdir -p "$DATA"
 DATA=$(cd "$DATA" && pwd)
 DB=${SET[db]:-$DATA/arches.db}
 FIGURES=${SET[figures]:-}
-for v in N EQUILIBRATE CONFIGS SAMPLE_EVERY SEED PARALLEL CORES WORKERS; do
-  [[ "${!v}" =~ ^[0-9]+$ ]] || die "--${v,,} '${!v}' is not a non-negative integer"
+for v in N EQUILIBRATE CONFIGS SAMPLE_EVERY SEED PARALLEL CORES BALANCE_EVERY WORKERS; do
+  option=${v,,}
+  [[ "${!v}" =~ ^[0-9]+$ ]] || die "--${option//_/-} '${!v}' is not a non-negative integer"
 done
 (( N > 0 && CONFIGS > 0 && SAMPLE_EVERY > 0 && PARALLEL > 0 && CORES > 0 && WORKERS > 0 )) || die "n, configs, sample-every, parallel, cores and workers must be positive"
 
@@ -112,6 +114,7 @@ claim() {  # $1 = name, $2 = parameter string; returns 0 if the run still has to
 declare -A JOBS=()
 CHILDREN=()
 LAST_PROGRESS=$SECONDS
+LAST_BALANCE=$SECONDS
 cleanup() {
   local pid
   for pid in "${CHILDREN[@]}"; do kill -TERM "$pid" 2>/dev/null || true; kill -CONT "$pid" 2>/dev/null || true; done
@@ -139,38 +142,36 @@ progress() {  # one line per running shaking job: its latest progress line
 # on identical cores ends all runs together whenever none costs more than the total's share.
 # A run's work left is its cycles to go times its CPU time per cycle over its last minute of CPU;
 # a running run keeps its core unless a waiting one has HYSTERESIS_TICKS more work left, so that
-# two runs sharing a core swap every few seconds, not on every poll.
+# two runs sharing a core swap every few tens of seconds. Decisions are made every --balance-every
+# seconds and fork one `wc` per run: the first version forked a dozen processes every second,
+# which cost 4 % of the data set's CPU.
 CLOCK_TICKS=$(getconf CLK_TCK)
 PLANNED_CYCLES=$((EQUILIBRATE + CONFIGS * SAMPLE_EVERY))
 HYSTERESIS_TICKS=$((5 * CLOCK_TICKS))
 declare -A WINDOW_TICKS=() WINDOW_CYCLES=() TICKS_PER_KCYCLE=() WAITING=()
 
-cpu_ticks() {  # $1 = pid: its user + system CPU time in clock ticks (empty once it is gone)
-  local stat
-  stat=$(cat "/proc/$1/stat" 2>/dev/null) || return 0
-  stat=${stat##*) }          # the fields after the command name, from field 3 (state) on
-  read -r -a stat <<< "$stat"
-  echo $(( stat[11] + stat[12] ))   # fields 14 (utime) and 15 (stime)
+# Sets TICKS to the user + system CPU time of process $1 in clock ticks, or to -1 once it is gone.
+cpu_ticks() {
+  local stat fields
+  TICKS=-1
+  { read -r stat < "/proc/$1/stat"; } 2>/dev/null || return 0
+  read -r -a fields <<< "${stat##*) }"   # the fields after the command name, from field 3 on
+  TICKS=$(( fields[11] + fields[12] ))     # fields 14 (utime) and 15 (stime)
 }
 
-cycles_done() {  # $1 = name: the cycles its per-cycle CSV holds (one row each, after the header)
-  local rows
-  rows=$(wc -l < "$DATA/$1.pb.cycles.csv" 2>/dev/null) || rows=0
-  echo $(( rows > 0 ? rows - 1 : 0 ))
-}
-
-# Sets WORK_LEFT to $1's CPU ticks still to go, or to -1 while that is not known yet: until it has
-# used a second of CPU (a resumed run first cuts its CSV back to the checkpoint) and run 3 cycles.
+# Sets WORK_LEFT to run $1's CPU ticks still to go, or to -1 while that is not known yet: until it
+# has used a second of CPU (a resumed run first cuts its CSV back to the checkpoint) and run 3 cycles.
 work_left() {
-  local name=$1 ticks cycles
+  local name=$1 cycles rows
   WORK_LEFT=-1
-  ticks=$(cpu_ticks "${JOBS[$name]}")
-  [[ -n "$ticks" ]] && (( ticks >= CLOCK_TICKS )) || return 0
-  cycles=$(cycles_done "$name")
-  if [[ -z "${WINDOW_TICKS[$name]:-}" ]]; then WINDOW_TICKS[$name]=$ticks WINDOW_CYCLES[$name]=$cycles; fi
-  local used=$((ticks - WINDOW_TICKS[$name])) run=$((cycles - WINDOW_CYCLES[$name]))
+  cpu_ticks "${JOBS[$name]}"
+  (( TICKS >= CLOCK_TICKS )) || return 0
+  rows=$(wc -l < "$DATA/$name.pb.cycles.csv" 2>/dev/null) || return 0
+  cycles=$(( rows > 0 ? rows - 1 : 0 ))     # one row per cycle after the header
+  if [[ -z "${WINDOW_TICKS[$name]:-}" ]]; then WINDOW_TICKS[$name]=$TICKS WINDOW_CYCLES[$name]=$cycles; fi
+  local used=$((TICKS - WINDOW_TICKS[$name])) run=$((cycles - WINDOW_CYCLES[$name]))
   if (( used >= 60 * CLOCK_TICKS && run > 0 )); then
-    TICKS_PER_KCYCLE[$name]=$((1000 * used / run)) WINDOW_TICKS[$name]=$ticks WINDOW_CYCLES[$name]=$cycles
+    TICKS_PER_KCYCLE[$name]=$((1000 * used / run)) WINDOW_TICKS[$name]=$TICKS WINDOW_CYCLES[$name]=$cycles
   fi
   local rate=${TICKS_PER_KCYCLE[$name]:-}
   if [[ -z "$rate" ]]; then
@@ -186,31 +187,45 @@ balance() {
     for name in "${!WAITING[@]}"; do kill -CONT "${JOBS[$name]}" 2>/dev/null || true; unset "WAITING[$name]"; done
     return
   fi
-  local ranked=() left known=1
-  declare -A LEFT=()
+  # Each run's claim on a core: its work left, plus the hysteresis if it holds one already.
+  local -A LEFT=() CLAIM=()
+  local known=1
   for name in "${!JOBS[@]}"; do
-    work_left "$name"
+    work_left "$name"   # for every run, so that each starts its measurement at the first poll
     (( WORK_LEFT >= 0 )) || known=0
     LEFT[$name]=$WORK_LEFT
-    left=$WORK_LEFT
-    [[ -n "${WAITING[$name]:-}" ]] || left=$((left + HYSTERESIS_TICKS))
-    ranked+=("$left $name")
+    CLAIM[$name]=$(( WORK_LEFT + (${WAITING[$name]:-0} ? 0 : HYSTERESIS_TICKS) ))
   done
-  (( known )) || return 0   # not every run's cost is known yet: they keep computing as they are
-  local rank=0 changes=()
-  while read -r left name; do
-    if (( rank < CORES )); then
-      if [[ -n "${WAITING[$name]:-}" ]]; then
-        kill -CONT "${JOBS[$name]}" 2>/dev/null || true; unset "WAITING[$name]"
-        changes+=("$name computes ($((LEFT[$name] / CLOCK_TICKS)) CPU-s left)")
+  (( known )) || return 0   # not every run's cost is known yet: they go on as they are
+  # The CORES largest claims compute (ties by name, so the choice is reproducible).
+  local -A CHOSEN=()
+  local k best
+  for (( k = 0; k < CORES; ++k )); do
+    best=
+    for name in "${!CLAIM[@]}"; do
+      [[ -z "${CHOSEN[$name]:-}" ]] || continue
+      if [[ -z "$best" ]]; then best=$name
+      elif (( CLAIM[$name] > CLAIM[$best] )); then best=$name
+      elif (( CLAIM[$name] == CLAIM[$best] )) && [[ "$name" < "$best" ]]; then best=$name
       fi
-    elif [[ -z "${WAITING[$name]:-}" ]]; then
+    done
+    CHOSEN[$best]=1
+  done
+  local changes=()
+  for name in "${!JOBS[@]}"; do
+    if [[ -n "${CHOSEN[$name]:-}" && -n "${WAITING[$name]:-}" ]]; then
+      kill -CONT "${JOBS[$name]}" 2>/dev/null || true; unset "WAITING[$name]"
+      changes+=("$name computes ($((LEFT[$name] / CLOCK_TICKS)) CPU-s left)")
+    elif [[ -z "${CHOSEN[$name]:-}" && -z "${WAITING[$name]:-}" ]]; then
       kill -STOP "${JOBS[$name]}" 2>/dev/null || true; WAITING[$name]=1
       changes+=("$name waits ($((LEFT[$name] / CLOCK_TICKS)) CPU-s left)")
     fi
-    rank=$((rank + 1))
-  done < <(printf '%s\n' "${ranked[@]}" | sort -k1,1nr -k2,2)
-  if (( ${#changes[@]} > 0 )); then log "cores: $(printf '%s, ' "${changes[@]}" | sed 's/, $//')"; fi
+  done
+  if (( ${#changes[@]} > 0 )); then
+    local line
+    printf -v line '%s, ' "${changes[@]}"
+    log "cores: ${line%, }"
+  fi
 }
 
 wait_for_slot() {  # $1 = how many jobs may stay running
@@ -228,7 +243,7 @@ wait_for_slot() {  # $1 = how many jobs may stay running
         unset "JOBS[$name]" "WAITING[$name]" "WINDOW_TICKS[$name]" "WINDOW_CYCLES[$name]" "TICKS_PER_KCYCLE[$name]"
       fi
     done
-    balance
+    if (( SECONDS - LAST_BALANCE >= BALANCE_EVERY || ${#JOBS[@]} <= CORES )); then balance; LAST_BALANCE=$SECONDS; fi
     (( ${#JOBS[@]} > $1 )) || break
     sleep 1
     if (( SECONDS - LAST_PROGRESS >= 30 )); then progress; LAST_PROGRESS=$SECONDS; fi

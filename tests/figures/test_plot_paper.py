@@ -323,7 +323,7 @@ class CoreBalancing(unittest.TestCase):
 
     def test_waiting_runs_write_the_same_files(self):
         base = [str(ROOT / "scripts" / "paper-runs.sh"), "--preset", "small", "--n", "1000", "--equilibrate", "50",
-                "--configs", "3", "--sample-every", "50", "--parallel", "3"]
+                "--configs", "3", "--sample-every", "50", "--parallel", "3", "--balance-every", "1"]
         with tempfile.TemporaryDirectory(prefix="paper-runs-cores-") as tmp:
             tmp = Path(tmp)
             free = subprocess.run(base + ["--cores", "3", "--data-dir", str(tmp / "free")],
