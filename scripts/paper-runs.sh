@@ -71,6 +71,9 @@ PARALLEL=${SET[parallel]:-1}; CORES=${SET[cores]:-$(nproc)}; BALANCE_EVERY=${SET
 DATA=${SET[data-dir]:-$ROOT/data/$TAG}
 mkdir -p "$DATA"
 DATA=$(cd "$DATA" && pwd)
+# One script per data directory: two would run the same generators into the same files.
+exec {LOCK_FD}> "$DATA/.paper-runs.lock"
+flock -n "$LOCK_FD" || die "another paper-runs, or a generator one started, is working in $DATA: it holds $DATA/.paper-runs.lock"
 DB=${SET[db]:-$DATA/arches.db}
 FIGURES=${SET[figures]:-}
 for v in N EQUILIBRATE CONFIGS SAMPLE_EVERY SEED PARALLEL CORES BALANCE_EVERY WORKERS; do

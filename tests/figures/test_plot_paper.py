@@ -339,6 +339,17 @@ class CoreBalancing(unittest.TestCase):
                     self.assertEqual((tmp / "one" / (preset + suffix)).read_bytes(),
                                      (tmp / "free" / (preset + suffix)).read_bytes(), preset + suffix)
 
+    def test_a_second_script_in_the_same_data_directory_is_refused(self):
+        import fcntl
+        with tempfile.TemporaryDirectory(prefix="paper-runs-lock-") as tmp:
+            with open(Path(tmp) / ".paper-runs.lock", "w") as held:
+                fcntl.flock(held, fcntl.LOCK_EX | fcntl.LOCK_NB)   # what a running script holds
+                done = subprocess.run([str(ROOT / "scripts" / "paper-runs.sh"), "--preset", "small", "--data-dir", tmp],
+                                      capture_output=True, text=True, timeout=60)
+            self.assertEqual(done.returncode, 2)
+            self.assertIn(".paper-runs.lock", done.stderr)
+            self.assertEqual(sorted(p.name for p in Path(tmp).iterdir()), [".paper-runs.lock"])
+
     def test_cores_must_be_positive(self):
         done = subprocess.run([str(ROOT / "scripts" / "paper-runs.sh"), "--cores", "0"],
                               capture_output=True, text=True, timeout=60)
