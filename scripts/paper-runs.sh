@@ -71,9 +71,26 @@ PARALLEL=${SET[parallel]:-1}; CORES=${SET[cores]:-$(nproc)}; BALANCE_EVERY=${SET
 DATA=${SET[data-dir]:-$ROOT/data/$TAG}
 mkdir -p "$DATA"
 DATA=$(cd "$DATA" && pwd)
-# One script per data directory: two would run the same generators into the same files.
+# One script per data directory: two would run the same generators into the same files. The
+# generators inherit the lock, so one left behind (stopped, or orphaned by a SIGKILL) still holds it.
+lock_holders() {  # $1 = lock file: "pid (command)" of every other process that has it open
+  local fd pid cmd holders=()
+  declare -A seen=([$$]=1 [$BASHPID]=1)   # this script, and the subshell this runs in
+  for fd in /proc/[0-9]*/fd/*; do
+    [[ "$fd" -ef "$1" ]] 2>/dev/null || continue
+    pid=${fd#/proc/}; pid=${pid%%/*}
+    [[ -z "${seen[$pid]:-}" ]] || continue
+    seen[$pid]=1
+    cmd=$(tr '\0' ' ' < "/proc/$pid/cmdline" 2>/dev/null) || cmd=
+    holders+=("$pid (${cmd% })")
+  done
+  local IFS=';'
+  echo "${holders[*]:-none found}" | sed 's/;/; /g'
+}
 exec {LOCK_FD}> "$DATA/.paper-runs.lock"
-flock -n "$LOCK_FD" || die "another paper-runs, or a generator one started, is working in $DATA: it holds $DATA/.paper-runs.lock"
+if ! flock -n "$LOCK_FD"; then
+  die "another paper-runs, or a generator one started, is working in $DATA: it holds $DATA/.paper-runs.lock; processes holding it: $(lock_holders "$DATA/.paper-runs.lock")"
+fi
 DB=${SET[db]:-$DATA/arches.db}
 FIGURES=${SET[figures]:-}
 for v in N EQUILIBRATE CONFIGS SAMPLE_EVERY SEED PARALLEL CORES BALANCE_EVERY WORKERS; do

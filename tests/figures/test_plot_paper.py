@@ -348,6 +348,7 @@ class CoreBalancing(unittest.TestCase):
                                       capture_output=True, text=True, timeout=60)
             self.assertEqual(done.returncode, 2)
             self.assertIn(".paper-runs.lock", done.stderr)
+            self.assertIn(f"{os.getpid()} (", done.stderr)   # the holder is named
             self.assertEqual(sorted(p.name for p in Path(tmp).iterdir()), [".paper-runs.lock"])
 
     def test_cores_must_be_positive(self):
