@@ -44,13 +44,16 @@ struct Preset {
 // Calibrated at N = 2200 in the 6σ × 6σ box, seed 1, on the long-run steady state
 // (docs/shaking.md: short scans, then 3 000–10 500-cycle runs, because the two dense states
 // keep compacting for ~1 500 cycles). Below A ≈ 0.03 the amplitude barely moves φ, so the
-// denser states take their compaction from longer compressions; each amplitude is half the
-// one before. The loosest needs only 150 sweeps (A = 0.08 with 250 gave the same φ at 1.3× the
-// cost of a cycle: more turns in the drop and roll).
+// denser states take their compaction from longer compressions. The loosest needs only 150
+// sweeps (A = 0.08 with 250 gave the same φ at 1.3× the cost of a cycle: more turns in the drop
+// and roll). The densest shares phi0.580's amplitude: at A = 0.012 (900 sweeps) the 6σ bed
+// crystallised and stayed crystalline for thousands of cycles in 2 of 3 seeds, while at
+// A = 0.025 its crystals melt within ~200 cycles, which keeps the run mean on target
+// (docs/crystallinity.md, "A larger amplitude with more sweeps").
 constexpr Preset kPresets[] = {
     {"phi0.560", 0.05, 150, 0.5},
     {"phi0.580", 0.025, 650, 0.5},
-    {"phi0.595", 0.012, 900, 0.5},
+    {"phi0.595", 0.025, 1300, 0.5},
 };
 
 }  // namespace
