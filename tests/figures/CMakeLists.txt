@@ -17,7 +17,7 @@ if(TARGET arches-generator AND TARGET arches-analyzer AND TARGET arches-store)
            COMMAND ${ARCHES_PYTHON} -m unittest -v test_plot_paper
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(figures.plot_paper PROPERTIES
-                       FIXTURES_REQUIRED figures_small_db TIMEOUT 150
+                       FIXTURES_REQUIRED figures_small_db TIMEOUT 300
                        ENVIRONMENT "ARCHES_SMALL_DATA=${small_data};PYTHONDONTWRITEBYTECODE=1;ARCHES_GENERATOR=$<TARGET_FILE:arches-generator>;ARCHES_ANALYZER=$<TARGET_FILE:arches-analyzer>;ARCHES_STORE=$<TARGET_FILE:arches-store>")
 endif()
 

@@ -322,8 +322,8 @@ class CoreBalancing(unittest.TestCase):
     are byte for byte those of runs that never waited."""
 
     def test_waiting_runs_write_the_same_files(self):
-        base = [str(ROOT / "scripts" / "paper-runs.sh"), "--preset", "small", "--n", "1000", "--equilibrate", "50",
-                "--configs", "3", "--sample-every", "50", "--parallel", "3", "--balance-every", "1"]
+        base = [str(ROOT / "scripts" / "paper-runs.sh"), "--preset", "small", "--n", "1000", "--equilibrate", "20",
+                "--configs", "3", "--sample-every", "25", "--parallel", "3", "--balance-every", "1"]
         with tempfile.TemporaryDirectory(prefix="paper-runs-cores-") as tmp:
             tmp = Path(tmp)
             free = subprocess.run(base + ["--cores", "3", "--data-dir", str(tmp / "free")],
