@@ -46,14 +46,15 @@ struct Preset {
 // keep compacting for ~1 500 cycles). Below A ≈ 0.03 the amplitude barely moves φ, so the
 // denser states take their compaction from longer compressions. The loosest needs only 150
 // sweeps (A = 0.08 with 250 gave the same φ at 1.3× the cost of a cycle: more turns in the drop
-// and roll). The densest shares phi0.580's amplitude: at A = 0.012 (900 sweeps) the 6σ bed
-// crystallised and stayed crystalline for thousands of cycles in 2 of 3 seeds, while at
-// A = 0.025 its crystals melt within ~200 cycles, which keeps the run mean on target
-// (docs/crystallinity.md, "A larger amplitude with more sweeps").
+// and roll). The densest shares phi0.580's amplitude and takes part of its compaction from a
+// shorter drop-and-roll path (δ = 0.2σ) instead of a longer compression: at A = 0.012 with 900
+// sweeps the 6σ bed crystallised for thousands of cycles in 2 of 3 seeds, at A = 0.025 with
+// 1 300 sweeps its crystals melted within ~200 cycles, and with δ = 0.2σ and 700 sweeps it did
+// not crystallise in two 10 500-cycle seeds, at ~55 % of the cost (docs/crystallinity.md).
 constexpr Preset kPresets[] = {
     {"phi0.560", 0.05, 150, 0.5},
     {"phi0.580", 0.025, 650, 0.5},
-    {"phi0.595", 0.025, 1300, 0.5},
+    {"phi0.595", 0.025, 700, 0.2},
 };
 
 }  // namespace
