@@ -73,8 +73,8 @@ void MonteCarlo::syncCells() {
 void MonteCarlo::buildNeighbours(double step) {
   syncCells();
   const std::size_t n_base = packing_.baseCount(), n_mobile = packing_.mobileCount();
-  // A skin of a few steps keeps rebuilds to one every one or two hundred sweeps at the adapted steps. The scan
-  // stops at the contact shell plus twice the largest displacement, so a wider skin costs
+  // The skin keeps rebuilds to one every one or two hundred sweeps at the adapted steps. The
+  // scan stops at the contact shell plus twice the largest displacement, so a wider skin costs
   // little per trial; 0.45σ beat 0.3σ and 0.6σ on the dense presets (docs/shaking.md, "Cost").
   skin_ = 0.45 * sigma_ + 4 * std::sqrt(3.0) * step * sigma_;
   const double reach = sigma_ + skin_, reach2 = reach * reach, reach2_margin = reach2 * (1 + 1e-6);
