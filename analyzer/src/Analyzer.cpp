@@ -101,6 +101,8 @@ void Analyzer::analyze(const v1::Configuration& config, const v1::AnalysisReques
       b->set_theta(shape.theta);
       b->set_inertia(shape.inertia);
       b->set_sharpness(shape.sharpness);
+      b->set_inertia_sum(shape.inertia_sum);
+      b->set_sharpness_sum(shape.sharpness_sum);
       b->set_wraps(unwrapper_.wraps());
       b->set_axis_defined(axis.defined);
       b->set_axis_method(axis.sampled ? v1::AXIS_METHOD_SAMPLED : v1::AXIS_METHOD_EXACT);

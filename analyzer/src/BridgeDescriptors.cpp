@@ -1,4 +1,4 @@
-// Centre of mass, θ, moment of inertia and sharpness of an unwrapped bridge.
+// Centre of mass, θ, moment of inertia and sharpness (mean and sum forms) of an unwrapped bridge.
 #include "arches/analyzer/BridgeDescriptors.h"
 
 #include <algorithm>
@@ -21,8 +21,13 @@ BridgeShape BridgeDescriptors::compute(std::span<const Vec3> members, const Vec3
     lo = std::min(lo, along);
     hi = std::max(hi, along);
   }
+  s.inertia_sum = m;
   s.inertia = m / static_cast<double>(members.size());
-  if (members.size() >= 2 && s.inertia > 1e-18 * sigma * sigma) s.sharpness = (hi - lo) / std::sqrt(s.inertia);
+  const double tiny = 1e-18 * sigma * sigma;
+  if (members.size() >= 2) {
+    if (s.inertia > tiny) s.sharpness = (hi - lo) / std::sqrt(s.inertia);
+    if (s.inertia_sum > tiny) s.sharpness_sum = (hi - lo) / std::sqrt(s.inertia_sum);
+  }
   return s;
 }
 

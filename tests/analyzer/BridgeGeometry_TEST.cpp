@@ -6,6 +6,7 @@
 
 #include "ConfigurationBuilder.h"
 #include "arches/analyzer/Analyzer.h"
+#include "arches/analyzer/BridgeDescriptors.h"
 
 namespace arches::analyzer {
 namespace {
@@ -152,6 +153,7 @@ TEST(BridgeGeometry, LinearStringOfKSpheresHasKPlusTwoBaseSpheres) {
     EXPECT_TRUE(br.string_like());
     EXPECT_NEAR(br.theta(), 0.0, 1e-7);                    // horizontal bridge
     EXPECT_NEAR(br.inertia(), (k * k - 1) / 12.0, 1e-12);  // points 0..k-1 about their mean
+    EXPECT_NEAR(br.inertia_sum(), k * (k * k - 1) / 12.0, 1e-12);
     EXPECT_NEAR(br.com_x(), 1.5 + (k - 1) / 2.0, 1e-12);
     EXPECT_NEAR(a.z_mean_eq1(), 4.0 + 2.0 / k, 1e-12);     // ends α = 1, middles α = 2
     EXPECT_NEAR(a.z_mean_contacts(), a.z_mean_eq1(), 1e-12);
@@ -166,7 +168,38 @@ TEST(BridgeGeometry, RaisedMiddleGivesTheSharpnessWorkedOnPaper) {
   const v1::Bridge br = analyzeAll(straightString(3, 12, 1.5, 0.5).build()).bridges(0);
   EXPECT_NEAR(br.inertia(), 2.0 / 3.0, 1e-12);
   EXPECT_NEAR(br.sharpness(), 0.5 / std::sqrt(2.0 / 3.0), 1e-12);
+  EXPECT_NEAR(br.inertia_sum(), 2.0, 1e-12);  // 1 + 0 + 1
+  EXPECT_NEAR(br.sharpness_sum(), 0.5 / std::sqrt(2.0), 1e-12);
   EXPECT_NEAR(br.com_z(), kPairHeight + 0.5 / 3, 1e-12);
+}
+
+TEST(BridgeGeometry, BothFormsOfMAndSharpnessOfThreeMembersAboutATiltedAxis) {
+  // Members (0,0,0), (1,1,0), (2,−1,3) about u = (0.6, 0, 0.8): centre (1, 0, 1), so
+  // r = (−1,0,−1), (0,1,−1), (1,−1,2) with r·u = −1.4, −0.8, 2.2 and |r × u|² = |r|² − (r·u)²
+  // = 2 − 1.96, 2 − 0.64, 6 − 4.84 = 0.04, 1.36, 1.16: Σ = 2.56 = 1.6², M = 2.56/3; the
+  // projections span 2.2 + 1.4 = 3.6, so sharpness_sum = 3.6/1.6 = 2.25 and sharpness = 2.25 √3.
+  const std::vector<Vec3> members = {{0, 0, 0}, {1, 1, 0}, {2, -1, 3}};
+  const BridgeShape s = BridgeDescriptors::compute(members, Vec3(0.6, 0, 0.8), 1.0);
+  EXPECT_NEAR(s.inertia_sum, 2.56, 1e-14);
+  EXPECT_NEAR(s.inertia, 2.56 / 3, 1e-14);
+  EXPECT_NEAR(s.sharpness_sum, 2.25, 1e-14);
+  EXPECT_NEAR(s.sharpness, 2.25 * std::sqrt(3.0), 1e-14);
+  EXPECT_NEAR(s.theta, std::acos(0.8), 1e-15);
+  // The identities between the forms, to rounding.
+  EXPECT_NEAR(s.inertia_sum, 3 * s.inertia, 1e-15);
+  EXPECT_NEAR(s.sharpness_sum, s.sharpness / std::sqrt(3.0), 1e-15);
+}
+
+TEST(BridgeGeometry, OneMemberOrMembersOnTheAxisHaveNoSharpnessInEitherForm) {
+  const std::vector<Vec3> one = {{1, 2, 3}};
+  const BridgeShape single = BridgeDescriptors::compute(one, Vec3(0, 0, 1), 1.0);
+  EXPECT_EQ(single.inertia_sum, 0.0);
+  EXPECT_EQ(single.sharpness_sum, 0.0);
+  const std::vector<Vec3> stacked = {{1, 2, 3}, {1, 2, 4}};  // on the axis: Σ = 0
+  const BridgeShape column = BridgeDescriptors::compute(stacked, Vec3(0, 0, 1), 1.0);
+  EXPECT_EQ(column.inertia_sum, 0.0);
+  EXPECT_EQ(column.sharpness, 0.0);
+  EXPECT_EQ(column.sharpness_sum, 0.0);
 }
 
 TEST(BridgeGeometry, BranchedBridgeIsNotStringLike) {
@@ -232,6 +265,70 @@ TEST(BridgeGeometry, BridgeWiderThanHalfTheBoxIsUnwrappedAlongItsBonds) {
   EXPECT_NEAR(br.theta(), 0.0, 1e-7);
   EXPECT_FALSE(br.wraps());
   EXPECT_TRUE(br.string_like());
+}
+
+TEST(BridgeGeometry, ChainAcrossTheSeamTakesItsMFromTheUnwrappedMembers) {
+  // Four members in a 6σ box at unwrapped x = 4.7, 5.6, 6.5, 7.4 (stored wrapped: the last two
+  // at 0.5 and 1.4), y = 3, 3.4, 3, 2.6, raised by 0, 0.2, 0.3, 0 on a horizontal base, so the
+  // axis is vertical. Unwrapped: x about 6.05 gives 2 (1.35² + 0.45²) = 4.05, y about 3 gives
+  // 0.32, so Σ = 4.37, M = 1.0925; the heights span 0.3.
+  ConfigurationBuilder b(6, 6);
+  const double x[4] = {4.7, 5.6, 6.5, 7.4}, y[4] = {3, 3.4, 3, 2.6}, dz[4] = {0, 0.2, 0.3, 0};
+  const auto wrap = [](double v) { return std::fmod(v, 6.0); };
+  const int e0 = b.base({wrap(x[0] - 0.3), 2.4, 0.5}), e1 = b.base({wrap(x[0] - 0.3), 3.6, 0.5});
+  const int f0 = b.base({wrap(x[3] + 0.3), 2.0, 0.5}), f1 = b.base({wrap(x[3] + 0.3), 3.2, 0.5});
+  const int m1 = b.base({wrap(x[1]), 4.3, 0.5}), m2 = b.base({wrap(x[2]), 1.9, 0.5});
+  for (int i = 0; i < 4; ++i) b.mobile({wrap(x[i]), y[i], kPairHeight + dz[i]});
+  b.setSupports(0, {M(1), B(e0), B(e1)});
+  b.setSupports(1, {M(0), M(2), B(m1)});
+  b.setSupports(2, {M(1), M(3), B(m2)});
+  b.setSupports(3, {M(2), B(f0), B(f1)});
+  const v1::Analysis a = analyzeAll(b.build());
+  ASSERT_EQ(a.bridges_size(), 1);
+  const v1::Bridge& br = a.bridges(0);
+  EXPECT_FALSE(br.wraps());
+  EXPECT_TRUE(br.axis_defined());
+  EXPECT_NEAR(br.theta(), 0.0, 1e-7);
+  EXPECT_NEAR(br.com_x(), 0.05, 1e-12);  // 6.05 wrapped back into the box
+  EXPECT_NEAR(br.inertia_sum(), 4.37, 1e-12);
+  EXPECT_NEAR(br.inertia(), 4.37 / 4, 1e-12);
+  EXPECT_NEAR(br.sharpness_sum(), 0.3 / std::sqrt(4.37), 1e-12);
+  EXPECT_NEAR(br.sharpness(), 0.3 / std::sqrt(4.37 / 4), 1e-12);
+  // The stored (wrapped) coordinates would give Σ = 18.77: the test tells the two apart.
+  std::vector<Vec3> wrapped;
+  for (int i = 0; i < 4; ++i) wrapped.emplace_back(wrap(x[i]), y[i], dz[i]);
+  EXPECT_NEAR(BridgeDescriptors::compute(wrapped, Vec3(0, 0, 1), 1.0).inertia_sum, 18.77, 1e-12);
+}
+
+TEST(BridgeGeometry, RingClosingAroundTheBoxTakesItsMFromTheBreadthFirstTree) {
+  // Four members around a 4σ box at x = 0.5, 1.4, 2.5, 3.3, each bonded to both neighbours
+  // (slots: previous, next, one base sphere), so the bonds close around the box. Breadth first
+  // from member 0: its slots reach 3 (bond −1.2 across the seam, x = −0.7) and 1 (x = 1.4);
+  // then 3 reaches 2 (bond −0.8, x = −1.5); the bond 1–2 is the one left out of the tree and
+  // disagrees by the box length. Tree x = 0.5, 1.4, −1.5, −0.7 about −0.075: Σ = 4.9275; y =
+  // 3, 3.3, 3, 2.8 about 3.025: 0.1275; Σ|r × u|² = 5.055 about the vertical axis of the flat
+  // base; heights span 0.2.
+  ConfigurationBuilder b(4, 6);
+  const double x[4] = {0.5, 1.4, 2.5, 3.3}, y[4] = {3, 3.3, 3, 2.8}, dz[4] = {0, 0.2, 0.1, 0};
+  std::vector<int> base(4);
+  for (int i = 0; i < 4; ++i) base[i] = b.base({x[i], i % 2 ? 3.7 : 2.3, 0.5});
+  for (int i = 0; i < 4; ++i) b.mobile({x[i], y[i], kPairHeight + dz[i]});
+  for (int i = 0; i < 4; ++i) b.setSupports(i, {M((i + 3) % 4), M((i + 1) % 4), B(base[i])});
+  const v1::Analysis a = analyzeAll(b.build());
+  ASSERT_EQ(a.bridges_size(), 1);
+  const v1::Bridge& br = a.bridges(0);
+  EXPECT_TRUE(br.wraps());
+  EXPECT_TRUE(br.axis_defined());
+  EXPECT_NEAR(br.theta(), 0.0, 1e-7);
+  EXPECT_NEAR(br.com_x(), 4 - 0.075, 1e-12);
+  EXPECT_NEAR(br.inertia_sum(), 5.055, 1e-12);
+  EXPECT_NEAR(br.inertia(), 5.055 / 4, 1e-12);
+  EXPECT_NEAR(br.sharpness_sum(), 0.2 / std::sqrt(5.055), 1e-12);
+  EXPECT_NEAR(br.sharpness(), 0.2 / std::sqrt(5.055 / 4), 1e-12);
+  // From the stored (wrapped) coordinates: x about 1.925 gives 4.5275, Σ = 4.655.
+  std::vector<Vec3> wrapped;
+  for (int i = 0; i < 4; ++i) wrapped.emplace_back(x[i], y[i], dz[i]);
+  EXPECT_NEAR(BridgeDescriptors::compute(wrapped, Vec3(0, 0, 1), 1.0).inertia_sum, 4.655, 1e-12);
 }
 
 TEST(BridgeGeometry, RingClosingThroughTheBoundaryIsFlaggedWraps) {

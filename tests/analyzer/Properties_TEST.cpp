@@ -1,6 +1,7 @@
 // Properties that must hold on any support graph: partition, normalisation, the two <Z>, the
 // base definition, and independence of sphere numbering and slot order.
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <numeric>
 #include <random>
@@ -146,6 +147,8 @@ TEST(Properties, BridgesDoNotDependOnSphereNumberingOrSlotOrder) {
       EXPECT_NEAR(br.theta(), other.theta(), 1e-9);
       EXPECT_NEAR(br.inertia(), other.inertia(), 1e-9);
       EXPECT_NEAR(br.sharpness(), other.sharpness(), 1e-9);
+      EXPECT_NEAR(br.inertia_sum(), other.inertia_sum(), 1e-9);
+      EXPECT_NEAR(br.sharpness_sum(), other.sharpness_sum(), 1e-9);
       EXPECT_NEAR(br.com_z(), other.com_z(), 1e-9);
     }
     // Labels sort by size first: the size sequence is identical.
@@ -164,12 +167,26 @@ TEST(Properties, LabelOrderIsSizeDescendingThenSmallestMember) {
   }
 }
 
+TEST(Properties, SumFormsAreNTimesMAndSharpnessOverRootN) {
+  for (const auto& c : randomPackings()) {
+    const v1::Analysis a = analyze(c, defaultRequest());
+    for (const v1::Bridge& b : a.bridges()) {
+      const double n = b.size();
+      EXPECT_NEAR(b.inertia_sum(), n * b.inertia(), 1e-12 * (1 + b.inertia_sum())) << "bridge " << b.label();
+      EXPECT_NEAR(b.sharpness_sum(), b.sharpness() / std::sqrt(n), 1e-12 * (1 + b.sharpness())) << "bridge " << b.label();
+      if (b.size() == 1) {
+        EXPECT_EQ(b.sharpness_sum(), 0.0);
+      }
+    }
+  }
+}
+
 TEST(Properties, NoDescriptorIsNaN) {
   for (const auto& c : randomPackings()) {
     const v1::Analysis a = analyze(c, defaultRequest());
     for (const v1::Bridge& b : a.bridges()) {
       for (double v : {b.com_x(), b.com_y(), b.com_z(), b.axis_x(), b.axis_y(), b.axis_z(), b.theta(), b.inertia(),
-                       b.sharpness()})
+                       b.sharpness(), b.inertia_sum(), b.sharpness_sum()})
         EXPECT_TRUE(std::isfinite(v)) << "bridge " << b.label();
       EXPECT_GE(b.axis_z(), 0.0);
     }
