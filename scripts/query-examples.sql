@@ -1,6 +1,6 @@
 -- Example questions for the arches store (docs/pipeline.md describes every table).
 --   sqlite3 -header -column data/arches.db < scripts/query-examples.sql
--- Every query is plain SQL on the tables and views of schema version 2.
+-- Every query is plain SQL on the tables and views of schema version 3.
 
 -- Schema version and when it was applied.
 SELECT version, description, applied_at FROM schema_migrations;
@@ -37,6 +37,15 @@ FROM bridges GROUP BY analysis_id;
 SELECT size, COUNT(*) AS n, AVG(theta) * 180 / 3.141592653589793 AS mean_theta_deg,
        AVG(inertia) AS mean_M, AVG(sharpness) AS mean_sharpness
 FROM bridges WHERE analysis_id = 1 AND size >= 2 AND axis_defined = 1 GROUP BY size ORDER BY size LIMIT 20;
+
+-- Both forms of the moment of inertia by size: M = (1/n) sum |r x u|^2 as the paper prints it
+-- (inertia) and the sum sum |r x u|^2 (inertia_sum, = n M), with the sharpness of each; bridges
+-- that close around the periodic box (wraps) left out. Rows stored before schema version 3 got
+-- their sum forms from the migration (n M and sharpness / sqrt(n)).
+SELECT size, COUNT(*) AS n, AVG(inertia) AS mean_M, AVG(inertia_sum) AS mean_M_sum,
+       AVG(sharpness) AS mean_sharpness, AVG(sharpness_sum) AS mean_sharpness_sum
+FROM bridges WHERE analysis_id = 1 AND size >= 2 AND axis_defined = 1 AND wraps = 0
+GROUP BY size ORDER BY size LIMIT 20;
 
 -- Vertical profile: bridges (n >= 2) per 2-sigma slab of the centre-of-mass height.
 SELECT CAST(com_z / 2 AS INTEGER) * 2 AS z_slab, COUNT(*) AS bridges, AVG(theta) AS mean_theta

@@ -4,6 +4,7 @@
 //   build/bench/store/bench_store --benchmark_counters_tabular=true --benchmark_filter=2200/64
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <filesystem>
 #include <random>
 #include <unistd.h>
@@ -74,6 +75,8 @@ Sample makeSample(int n, std::uint64_t sequence, std::mt19937_64& rng) {
     b->set_theta(0.3);
     b->set_inertia(0.2 * size);
     b->set_sharpness(1.1);
+    b->set_inertia_sum(0.2 * size * size);
+    b->set_sharpness_sum(1.1 / std::sqrt(static_cast<double>(size)));
     b->set_string_like(true);
     for (int m = 0; m < size; ++m) {
       a.add_sphere_bridge(label);

@@ -125,6 +125,16 @@ CREATE VIEW run_summary AS
   FROM configurations c JOIN configuration_results r ON r.config_id = c.config_id
   GROUP BY c.run_id, r.analysis_id;
 )SQL"},
+      // Rows written before this migration get the sum forms from their own columns: with the
+      // same axis and members, sum = n M and sharpness_sum = sharpness / sqrt(n) exactly (to
+      // rounding), so every row answers both forms. NULL stays NULL (no axis, or n = 1 for the
+      // sharpness). sqrt() is one of SQLite's math functions, built into Debian's library.
+      {3, "sum forms of the moment of inertia and of the sharpness", R"SQL(
+ALTER TABLE bridges ADD COLUMN inertia_sum REAL;    -- sum |r_i x u|^2, units sigma^2 (inertia = M = sum / n)
+ALTER TABLE bridges ADD COLUMN sharpness_sum REAL;  -- max |(r_i - r_j).u| / sqrt(inertia_sum)
+UPDATE bridges SET inertia_sum = size * inertia, sharpness_sum = sharpness / sqrt(size)
+WHERE inertia IS NOT NULL OR sharpness IS NOT NULL;
+)SQL"},
   };
   return list;
 }

@@ -59,7 +59,7 @@ std::int64_t i64(std::uint64_t v) { return static_cast<std::int64_t>(v); }
 constexpr int kSphereBlock = 32;    // rows per multi-row INSERT (2 + 11 x 32 parameters, far below the limit)
 constexpr int kSphereColumns = 13;
 constexpr int kBridgeBlock = 32;
-constexpr int kBridgeColumns = 21;
+constexpr int kBridgeColumns = 23;
 
 // VALUES rows of a multi-row INSERT whose first two columns (analysis_id, config_id) are the
 // same in every row: all rows share ?1 and ?2, so those are bound once per configuration, and
@@ -154,15 +154,15 @@ SqliteWriter::SqliteWriter(Database& db) : db_(db), json_buffers_(2 * kBridgeBlo
     sql =
         "INSERT OR FAIL INTO bridges(analysis_id, config_id, label, size, base_count, members, base, com_x, com_y, com_z, "
         "axis_x, axis_y, axis_z, theta, inertia, sharpness, string_like, wraps, axis_defined, mutual_pairs, "
-        "unstabilised) VALUES ";
+        "unstabilised, inertia_sum, sharpness_sum) VALUES ";
     sql += blockValues(kBridgeBlock, kBridgeColumns);
     insert_bridge_block_ = db_.prepare(sql);
   }
   insert_bridge_ = db_.prepare(
       "INSERT INTO bridges(analysis_id, config_id, label, size, base_count, members, base, com_x, com_y, com_z, "
       "axis_x, axis_y, axis_z, theta, inertia, sharpness, string_like, wraps, axis_defined, mutual_pairs, "
-      "unstabilised) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, "
-      "?20, ?21)");
+      "unstabilised, inertia_sum, sharpness_sum) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, "
+      "?15, ?16, ?17, ?18, ?19, ?20, ?21, ?22, ?23)");
 }
 
 std::optional<StreamRecord> SqliteWriter::findStream(const std::string& stream_id) {
@@ -393,6 +393,14 @@ SqliteWriter::Outcome SqliteWriter::store(std::int64_t analysis_id, const v1::An
     s.bind(f + 16, static_cast<std::int64_t>(b.axis_defined()));
     s.bind(f + 17, static_cast<std::int64_t>(b.mutual_pairs()));
     s.bind(f + 18, static_cast<std::int64_t>(b.unstabilised()));
+    // The sum forms are NULL exactly where inertia and sharpness are.
+    if (geometry && b.axis_defined()) {
+      s.bind(f + 19, b.inertia_sum());
+      if (b.size() > 1) s.bind(f + 20, b.sharpness_sum());
+      else s.bindNull(f + 20);
+    } else {
+      s.bindNull(f + 19).bindNull(f + 20);
+    }
   };
   for (Statement* s : {&insert_bridge_block_, &insert_bridge_}) s->bind(1, analysis_id).bind(2, config_id);
   const int n_bridges = a.bridges_size();

@@ -1,4 +1,6 @@
 // Schema migrations and the writer: rows land where the docs say, and storing twice is a no-op.
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "StoreFixtures.h"
@@ -37,6 +39,69 @@ TEST(Schema, RefusesADatabaseFromANewerStore) {
   EXPECT_THROW(migrate(db), StoreError);
 }
 
+// A database as the store of schema version 2 left it, with one run, configuration, analysis,
+// result and two bridge rows (one with geometry, one single sphere without).
+void makeVersion2Database(const std::string& path) {
+  Database db(path);
+  currentSchemaVersion(db);  // creates schema_migrations
+  for (const Migration& m : migrations()) {
+    if (m.version > 2) break;
+    db.exec(m.sql);
+    Statement record = db.prepare("INSERT INTO schema_migrations VALUES (?1, ?2, 'then')");
+    record.bind(1, static_cast<std::int64_t>(m.version)).bind(2, m.description).run();
+  }
+  db.exec(R"SQL(
+INSERT INTO runs VALUES ('old-run', 'shaken', 1, 0.1, 'v', '{}', 4, 4, 1, 1, 1, 3, 1, 'then');
+INSERT INTO configurations VALUES (1, 'old-run', 0, 0, 3, 1, 0, x'00', 'then');
+INSERT INTO analyses(analysis_id, stream_id, kind, request, created_at) VALUES (1, 'old', 'run', '{}', 'then');
+INSERT INTO configuration_results(analysis_id, config_id, stream_item, n_mobile, stored_at) VALUES (1, 1, 0, 3, 'then');
+INSERT INTO bridges(analysis_id, config_id, label, size, base_count, mutual_pairs, unstabilised, members, base,
+                    com_x, com_y, com_z, axis_x, axis_y, axis_z, theta, inertia, sharpness, string_like, wraps,
+                    axis_defined)
+  VALUES (1, 1, 0, 4, 6, 3, 0, '[0,1,2,3]', '[4,5,6,7,8,9]', 1, 1, 1, 0, 0, 1, 0, 1.25, 0.3, 1, 0, 1),
+         (1, 1, 1, 1, 3, 0, 0, '[4]', '[5,6,7]', 2, 2, 2, NULL, NULL, NULL, NULL, NULL, NULL, 0, 0, 0);
+)SQL");
+}
+
+TEST(Schema, AVersion2DatabaseGainsTheSumFormsAndKeepsItsRows) {
+  testing::TempDatabase tmp;
+  makeVersion2Database(tmp.path);
+  Database db(tmp.path);
+  ASSERT_EQ(currentSchemaVersion(db), 2);
+  EXPECT_EQ(migrate(db), latestSchemaVersion());
+  EXPECT_EQ(count(db, "SELECT COUNT(*) FROM schema_migrations WHERE version = 3"), 1);
+  // The old rows are still there, with the sum forms filled from their own columns.
+  Statement old = db.prepare(
+      "SELECT size, inertia, sharpness, inertia_sum, sharpness_sum, members FROM bridges WHERE label = 0");
+  ASSERT_TRUE(old.step());
+  EXPECT_EQ(old.columnInt(0), 4);
+  EXPECT_DOUBLE_EQ(old.columnDouble(1), 1.25);
+  EXPECT_DOUBLE_EQ(old.columnDouble(2), 0.3);
+  EXPECT_DOUBLE_EQ(old.columnDouble(3), 5.0);   // 4 × 1.25
+  EXPECT_DOUBLE_EQ(old.columnDouble(4), 0.15);  // 0.3 / √4
+  EXPECT_EQ(old.columnText(5), "[0,1,2,3]");
+  Statement single = db.prepare("SELECT inertia_sum IS NULL, sharpness_sum IS NULL FROM bridges WHERE label = 1");
+  ASSERT_TRUE(single.step());
+  EXPECT_EQ(single.columnInt(0), 1) << "no axis: no M in either form";
+  EXPECT_EQ(single.columnInt(1), 1);
+
+  // The current writer stores both forms in the migrated file, beside the old rows.
+  SqliteWriter writer(db);
+  const auto config = smallConfiguration("run-a", 0);
+  const auto result = smallResult("stream-a", 0, config);
+  const StreamRecord stream = writer.ensureStream("stream-a", v1::STREAM_KIND_RUN, result.analysis().request());
+  EXPECT_EQ(writer.store(stream.analysis_id, result, config), SqliteWriter::Outcome::Stored);
+  Statement fresh = db.prepare("SELECT inertia, inertia_sum, sharpness, sharpness_sum FROM bridges "
+                               "WHERE analysis_id = ?1 AND label = 0");
+  fresh.bind(1, stream.analysis_id);
+  ASSERT_TRUE(fresh.step());
+  EXPECT_DOUBLE_EQ(fresh.columnDouble(0), 0.1);
+  EXPECT_DOUBLE_EQ(fresh.columnDouble(1), 0.2);
+  EXPECT_DOUBLE_EQ(fresh.columnDouble(2), 1.5);
+  EXPECT_DOUBLE_EQ(fresh.columnDouble(3), 1.5 / std::sqrt(2.0));
+  EXPECT_EQ(count(db, "SELECT COUNT(*) FROM bridges"), 4);
+}
+
 TEST(SqliteWriter, StoresEveryTableAndIgnoresDuplicates) {
   testing::TempDatabase tmp;
   Database db(tmp.path);
@@ -57,9 +122,14 @@ TEST(SqliteWriter, StoresEveryTableAndIgnoresDuplicates) {
   EXPECT_EQ(b.columnText(0), "[0,2]");
   EXPECT_EQ(b.columnText(1), "[-1]");
   EXPECT_DOUBLE_EQ(b.columnDouble(2), 0.25);
-  Statement single = db.prepare("SELECT sharpness IS NULL FROM bridges WHERE label = 1");
+  Statement single = db.prepare("SELECT sharpness IS NULL, sharpness_sum IS NULL FROM bridges WHERE label = 1");
   ASSERT_TRUE(single.step());
   EXPECT_EQ(single.columnInt(0), 1) << "a one-sphere bridge has no sharpness";
+  EXPECT_EQ(single.columnInt(1), 1);
+  Statement forms = db.prepare("SELECT inertia, inertia_sum, sharpness, sharpness_sum FROM bridges WHERE label = 0");
+  ASSERT_TRUE(forms.step());
+  EXPECT_DOUBLE_EQ(forms.columnDouble(1), 2 * forms.columnDouble(0)) << "the sum form is stored beside M";
+  EXPECT_DOUBLE_EQ(forms.columnDouble(3), forms.columnDouble(2) / std::sqrt(2.0));
   Statement run = db.prepare("SELECT json_extract(parameters, '$.delta'), generation_kind, amplitude FROM runs");
   ASSERT_TRUE(run.step());
   EXPECT_EQ(run.columnText(0), "0.5");
