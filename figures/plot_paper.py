@@ -26,6 +26,10 @@ def _range(text: str) -> tuple[float, float]:
     return lo, hi
 
 
+def _ranges(text: str) -> tuple[tuple[float, float], ...]:
+    return tuple(_range(part) for part in text.split(",") if part)
+
+
 def _positive(text: str) -> float:
     v = float(text)
     if not v > 0:
@@ -49,6 +53,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--size-fit", type=_range, default=F.Options.size_fit, help="p(n) fit range lo:hi (default 2:20)")
     p.add_argument("--inertia-fit", type=_range, default=F.Options.inertia_fit, help="M(n) fit range (default 5:20)")
     p.add_argument("--sharpness-fit", type=_range, default=F.Options.sharpness_fit, help="sharpness fit range (default 5:20)")
+    p.add_argument("--exponent-ranges", type=_ranges, default=F.Options.exponent_ranges,
+                   help="further fit ranges of both forms of M(n) and sharpness(n), each with and without wrapping "
+                        "bridges (default 5:20,10:40,20:100)")
     p.add_argument("--slab", type=_positive, default=F.Options.slab, help="height slab for Figs. 8, 9 in σ (default 5)")
     p.add_argument("--theta-bin", type=_positive, default=F.Options.theta_bin_deg, help="θ bin in degrees (default 5)")
     p.add_argument("--bootstrap", type=int, default=F.Options.bootstrap, help="bootstrap resamples for exponents (default 200)")
@@ -58,6 +65,7 @@ def main(argv: list[str] | None = None) -> int:
     args = p.parse_args(argv)
 
     options = F.Options(size_fit=args.size_fit, inertia_fit=args.inertia_fit, sharpness_fit=args.sharpness_fit,
+                        exponent_ranges=args.exponent_ranges,
                         slab=args.slab, theta_bin_deg=args.theta_bin, bootstrap=args.bootstrap,
                         formats=tuple(f for f in args.formats.split(",") if f))
     try:

@@ -1,7 +1,10 @@
 -- SQL read by figures/plot_paper.py: every number it plots comes from one of these queries.
 -- Each query starts at a "-- name:" line; parameters are named (:run, :size, ...), never pasted in.
--- They read the store's schema (store/src/Schema.cpp, version 2) and the temporary table
--- `chosen(config_id, analysis_id)`, which picks one analysis per configuration (see store.py).
+-- They read the store's schema (store/src/Schema.cpp, version 3) and two temporary objects made by
+-- store.py: the table `chosen(config_id, analysis_id)`, which picks one analysis per configuration,
+-- and the view `bridge_rows`, the bridges table with the sum forms `inertia_sum`, `sharpness_sum`
+-- (schema version 3; for an older database computed from size * inertia and sharpness / sqrt(size),
+-- which is exact).
 
 -- name: runs
 SELECT run_id, generation_kind, seed, amplitude, parameters, box_lx, box_ly, diameter,
@@ -36,8 +39,8 @@ ORDER BY b.config_id, b.size;
 -- is defined and the bridge does not close on itself around the periodic box (wraps: its geometry
 -- is then that of a spanning tree, docs/analyzer.md).
 SELECT b.config_id, b.label, b.size, b.base_count, b.string_like, b.axis_defined, b.wraps,
-       b.com_z, b.theta, b.inertia, b.sharpness
-FROM bridges b
+       b.com_z, b.theta, b.inertia, b.sharpness, b.inertia_sum, b.sharpness_sum
+FROM bridge_rows b
 JOIN chosen ch ON ch.config_id = b.config_id AND ch.analysis_id = b.analysis_id
 JOIN configurations c ON c.config_id = b.config_id
 WHERE c.run_id = :run AND b.size >= 2 AND b.unstabilised = 0

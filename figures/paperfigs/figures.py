@@ -29,6 +29,10 @@ class Options:
     size_fit: tuple[float, float] = (2, 20)        # p(n) fit range in n
     inertia_fit: tuple[float, float] = (5, 20)     # M(n), "large bridges"
     sharpness_fit: tuple[float, float] = (5, 20)   # sharpness(n), "large bridges"
+    # Further fit ranges of M(n) and sharpness(n), each form, with and without wrapping bridges:
+    # how much the exponent depends on what "large" means.
+    exponent_ranges: tuple[tuple[float, float], ...] = ((5, 20), (10, 40), (20, 100))
+    small_n_fit: tuple[float, float] = (2, 5)      # slope at small n, where the two forms differ most
     theta_bin_deg: float = 5.0
     slab: float = 5.0                              # height slab for Figs. 8 and 9 (σ)
     tetra_bins: int = 40
@@ -177,41 +181,110 @@ def fig04_size_distribution(runs: list[RunData], out: Path, o: Options) -> dict:
 
 
 # Figs. 5 and 6 -----------------------------------------------------------------------------------
-def _by_size(run: RunData, quantity: str) -> tuple[np.ndarray, np.ndarray]:
+# The paper prints M = (1/n) Σ |r×u|², but the exponents it reports are those of the sum Σ |r×u|²
+# (docs/analyzer.md): both forms are drawn, and the sharpness with each. Each form: (key, column of
+# the bridges table, formula for the legend).
+INERTIA_FORMS = (("mean", "inertia", "M = (1/n)Σ|r×u|²"), ("sum", "inertia_sum", "Σ|r×u|²"))
+SHARPNESS_FORMS = (("mean", "sharpness", "max|Δr·u| / √((1/n)Σ|r×u|²)"),
+                   ("sum", "sharpness_sum", "max|Δr·u| / √(Σ|r×u|²)"))
+
+
+def _by_size(run: RunData, quantity: str, include_wraps: bool = False) -> tuple[np.ndarray, np.ndarray]:
     """Sizes n >= 2 present and the K x sizes matrix of the per-configuration mean of a bridge
-    descriptor over the bridges of that size with a defined main axis that do not wrap."""
+    descriptor over the bridges of that size with a defined main axis that do not wrap (or, with
+    `include_wraps`, also those that do)."""
     b = run.bridges
-    use = b["geometric"] & ~np.isnan(b[quantity])
+    use = (b["axis_defined"] if include_wraps else b["geometric"]) & ~np.isnan(b[quantity])
     sizes = np.unique(b["size"][use])
     return sizes, per_config_mean(b["config"][use], b[quantity][use], b["size"][use], sizes, run.configurations)
 
 
-def _descriptor_vs_size(runs, out, o, quantity, fit_range, paper_exponent, ylabel, title, name, paper_label):
-    fig, ax = plt.subplots(figsize=(5.5, 4.2))
+def _fit(sizes: np.ndarray, m: np.ndarray, mean: np.ndarray, fit_range, o: Options) -> dict | None:
+    fit = power_law_fit(sizes, mean, *fit_range)
+    if fit:
+        fit["exponent_bootstrap_std"], fit["bootstrap_resamples"] = bootstrap_exponent(sizes, m, *fit_range, False, o.bootstrap)
+    return fit
+
+
+def _range_key(r) -> str:
+    return f"{r[0]:g}-{r[1]:g}"
+
+
+def _at(sizes: np.ndarray, mean: np.ndarray, n: int) -> float | None:
+    hit = np.nonzero(sizes == n)[0]
+    return float(mean[hit[0]]) if len(hit) and not math.isnan(mean[hit[0]]) else None
+
+
+def _wrapping_bridges(run: RunData) -> dict:
+    """Bridges (n >= 2) whose bonds close around the periodic box, per size: left out of the
+    plotted points and of the default fits, included in the `with_wraps` fits."""
+    b = run.bridges
+    sizes, counts = np.unique(b["size"][b["wraps"]], return_counts=True)
+    return {"x": _list(sizes), "count": [int(c) for c in counts], "total": int(b["wraps"].sum()),
+            "with_defined_axis": int((b["wraps"] & b["axis_defined"]).sum())}
+
+
+def _form(run: RunData, key: str, column: str, formula: str, fit_range, o: Options) -> dict:
+    """One form of a descriptor against n: the plotted means, the default fit, the fits over every
+    range of `o.exponent_ranges` with and without wrapping bridges, and the small-n values."""
+    sizes, m = _by_size(run, column)
+    mean, std, count = mean_std(m)
+    wrapped_sizes, wrapped_m = _by_size(run, column, include_wraps=True)
+    wrapped_mean = mean_std(wrapped_m)[0]
+    fits = {_range_key(r): {"without_wraps": _fit(sizes, m, mean, r, o),
+                            "with_wraps": _fit(wrapped_sizes, wrapped_m, wrapped_mean, r, o)}
+            for r in o.exponent_ranges}
+    v2, v3 = _at(sizes, mean, 2), _at(sizes, mean, 3)
+    slope = power_law_fit(sizes, mean, *o.small_n_fit)
+    small = {"n2": v2, "n3": v3, "ratio_n3_n2": v3 / v2 if v2 and v3 is not None else None,
+             "slope": slope["exponent"] if slope else None, "slope_range": list(o.small_n_fit)}
+    return {"form": key, "column": column, "formula": formula, "x": _list(sizes), "y": _list(mean), "yerr": _list(std),
+            "configurations_with_size": _list(count), "fit": _fit(sizes, m, mean, fit_range, o), "fits": fits,
+            "small_n": small}
+
+
+def _descriptor_vs_size(runs, out, o, forms, fit_range, paper_exponent, ylabel, title, name, paper_label):
+    fig, ax = plt.subplots(figsize=(6.2, 4.6))
     series = []
     for i, run in enumerate(_shaken(runs)):
-        sizes, m = _by_size(run, quantity)
-        mean, std, count = mean_std(m)
-        ax.errorbar(sizes, mean, yerr=std, ls="none", ms=4, capsize=2, label=run.label, **_style(i))
-        fit = power_law_fit(sizes, mean, *fit_range)
-        if fit:
-            fit["exponent_bootstrap_std"], fit["bootstrap_resamples"] = bootstrap_exponent(sizes, m, *fit_range, False, o.bootstrap)
-            xs = np.array(fit_range, dtype=float)
-            ax.plot(xs, fit["prefactor"] * xs ** fit["exponent"], ls="--", color=COLOURS[i % len(COLOURS)], lw=1)
-        series.append({**_series_base(run), "x": _list(sizes), "y": _list(mean), "yerr": _list(std),
-                       "configurations_with_size": _list(count), "fit": fit})
-    if series and series[0]["fit"]:
-        f = series[0]["fit"]
+        colour = COLOURS[i % len(COLOURS)]
+        entry = {**_series_base(run), "forms": {}, "wrapping_bridges": _wrapping_bridges(run)}
+        for key, column, formula in forms:
+            f = _form(run, key, column, formula, fit_range, o)
+            entry["forms"][key] = f
+            # Filled markers: the printed mean form; open: the sum form.
+            ax.errorbar(f["x"], f["y"], yerr=f["yerr"], ls="none", ms=4, capsize=2, label=f"{run.label}: {formula}",
+                        mfc=colour if key == "mean" else "none", **_style(i))
+            if f["fit"]:
+                xs = np.array(fit_range, dtype=float)
+                ax.plot(xs, f["fit"]["prefactor"] * xs ** f["fit"]["exponent"], ls="--" if key == "mean" else ":",
+                        color=colour, lw=1)
+        # The printed form at the top level, as before the sum form was added.
+        mean_form = entry["forms"]["mean"]
+        for k in ("x", "y", "yerr", "configurations_with_size", "fit"):
+            entry[k] = mean_form[k]
+        series.append(entry)
+    anchor = series[0]["forms"]["sum"]["fit"] if series else None
+    if anchor:
         _reference_line(ax, fit_range, paper_exponent,
-                        (fit_range[0], f["prefactor"] * fit_range[0] ** f["exponent"]), paper_label)
+                        (fit_range[0], anchor["prefactor"] * fit_range[0] ** anchor["exponent"]), paper_label)
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("bridge size n")
     ax.set_ylabel(ylabel)
-    ax.set_title(f"{title} (fits, dashed: n = {fit_range[0]:g}–{fit_range[1]:g})")
-    ax.legend(frameon=False, fontsize=8)
-    data = {"quantity": f"bridges.{quantity} of bridges with n >= 2, a defined axis and wraps = 0: per-configuration mean "
-                        "for each n, then mean over the configurations that have such bridges",
+    ax.set_title(f"{title}\n(filled: mean form, open: sum form; fits n = {fit_range[0]:g}–{fit_range[1]:g}, "
+                 "dashed / dotted)", fontsize=9)
+    ax.legend(frameon=False, fontsize=6)
+    columns = " and ".join(f"bridges.{c} ({formula})" for _, c, formula in forms)
+    data = {"quantity": f"{columns} of bridges with n >= 2, a defined axis and wraps = 0: per-configuration mean "
+                        "for each n, then mean over the configurations that have such bridges; x/y/yerr/fit at the top "
+                        "level are the mean form's, forms.{mean,sum} hold both",
+            "fits": f"forms.*.fit: n {fit_range[0]:g}-{fit_range[1]:g} (drawn); forms.*.fits: every range, without "
+                    "wrapping bridges (as drawn) and with them (their means per size include the wrapping bridges "
+                    "with a defined axis); wrapping_bridges: count per size of n >= 2 bridges with wraps = 1",
+            "small_n": f"forms.*.small_n: the value at n = 2 and 3, their ratio, and the log-log slope over "
+                       f"n = {o.small_n_fit[0]:g}-{o.small_n_fit[1]:g}",
+            "paper_line": f"{paper_label}, through the first run's sum-form fit at n = {fit_range[0]:g}",
             "error": "standard deviation over configurations; exponent uncertainty: bootstrap over configurations",
             "series": series}
     save(fig, data, out, name, o)
@@ -219,12 +292,12 @@ def _descriptor_vs_size(runs, out, o, quantity, fit_range, paper_exponent, ylabe
 
 
 def fig05_inertia(runs, out, o):
-    return _descriptor_vs_size(runs, out, o, "inertia", o.inertia_fit, 1.9, "M (σ²)",
+    return _descriptor_vs_size(runs, out, o, INERTIA_FORMS, o.inertia_fit, 1.9, "M (σ²)",
                                "Fig. 5: moment of inertia about the main axis", "fig05_inertia", "paper: n^1.9")
 
 
 def fig06_sharpness(runs, out, o):
-    return _descriptor_vs_size(runs, out, o, "sharpness", o.sharpness_fit, -0.5, "sharpness",
+    return _descriptor_vs_size(runs, out, o, SHARPNESS_FORMS, o.sharpness_fit, -0.5, "sharpness",
                                "Fig. 6: sharpness", "fig06_sharpness", "paper: n^-1/2")
 
 

@@ -4,6 +4,7 @@ per-run arrays every figure is computed from."""
 from __future__ import annotations
 
 import json
+import math
 import sqlite3
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -66,7 +67,25 @@ class Store:
                             "FROM configuration_results WHERE analysis_id = ?", (analysis,))
             if self.db.execute("SELECT COUNT(*) FROM chosen").fetchone()[0] == 0:
                 raise StoreError(f"analysis id {analysis} has no stored results in '{path}'")
+        self._bridge_rows_view()
         self.db.row_factory = sqlite3.Row
+
+    def _bridge_rows_view(self) -> None:
+        """The temporary view `bridge_rows` the queries read bridges from: the table itself when it
+        has the sum-form columns (schema version 3), else the table with them computed as
+        size * inertia and sharpness / sqrt(size) (exact: same members and axis), so that figures
+        of a database written before the columns existed show both forms too."""
+        columns = {r[1] for r in self.db.execute("PRAGMA main.table_info(bridges)")}
+        self.stored_sum_forms = {"inertia_sum", "sharpness_sum"} <= columns
+        if self.stored_sum_forms:
+            self.db.execute("CREATE TEMP VIEW bridge_rows AS SELECT * FROM main.bridges")
+            return
+        try:
+            self.db.execute("SELECT sqrt(4)")
+        except sqlite3.OperationalError:  # an SQLite built without its math functions
+            self.db.create_function("sqrt", 1, math.sqrt, deterministic=True)
+        self.db.execute("CREATE TEMP VIEW bridge_rows AS SELECT *, size * inertia AS inertia_sum, "
+                        "sharpness / sqrt(size) AS sharpness_sum FROM main.bridges")
 
     def query(self, name: str, **params) -> list[sqlite3.Row]:
         if name not in self.queries:
@@ -142,7 +161,7 @@ def load_run(store: Store, run: sqlite3.Row) -> RunData:
     # Where θ, M and sharpness mean what the paper means: a defined axis, a bridge not closing on
     # itself through the periodic boundary.
     bridges["geometric"] = bridges["axis_defined"] & ~bridges["wraps"]
-    for name in ("com_z", "theta", "inertia", "sharpness"):
+    for name in ("com_z", "theta", "inertia", "sharpness", "inertia_sum", "sharpness_sum"):
         bridges[name] = np.array([_float(b[name]) for b in brows], dtype=float)
 
     trows = store.query("tetrahedra", run=run_id)

@@ -61,11 +61,64 @@ def _fit(fig: dict, run_id: str) -> str:
     return "–"
 
 
+def _series(fig: dict, run_id: str) -> dict | None:
+    return next((s for s in fig["series"] if s["run_id"] == run_id), None)
+
+
+def _exponent(fit: dict | None) -> str:
+    if not fit:
+        return "–"
+    return f"{fit['exponent']:.2f} ± {fit['exponent_bootstrap_std']:.2f}"
+
+
+def _form_fit(fig: dict, run_id: str, form: str) -> str:
+    s = _series(fig, run_id)
+    fit = s["forms"][form]["fit"] if s else None
+    return f"{_exponent(fit)} (n {fit['range'][0]:g}–{fit['range'][1]:g})" if fit else "–"
+
+
+def _form_ranges(fig: dict, run_id: str, form: str, wraps: str) -> str:
+    """Exponents over every fit range, ' / '-separated in the order of the ranges."""
+    s = _series(fig, run_id)
+    if not s:
+        return "–"
+    return " / ".join(_exponent(f[wraps]) for f in s["forms"][form]["fits"].values())
+
+
+def _small_n(fig: dict, run_id: str, form: str) -> str:
+    s = _series(fig, run_id)
+    if not s:
+        return "–"
+    v = s["forms"][form]["small_n"]
+    cell = lambda x, d: "–" if x is None else f"{x:.{d}f}"  # noqa: E731
+    return f"{cell(v['n2'], 3)} / {cell(v['n3'], 3)} / {cell(v['ratio_n3_n2'], 2)} / {cell(v['slope'], 2)}"
+
+
 def _series_value(fig: dict, run_id: str, key: str, digits: int) -> str:
     for s in fig["series"]:
         if s["run_id"] == run_id and s.get(key) is not None:
             return f"{s[key]:.{digits}f}"
     return "–"
+
+
+def _ranges(fig: dict) -> list[list[float]]:
+    """The fit ranges of the per-range exponents, from their keys ('5-20', ...)."""
+    for s in fig["series"]:
+        return [[float(v) for v in k.split("-")] for k in s["forms"]["mean"]["fits"]]
+    return []
+
+
+def _small_range(fig: dict) -> list[float]:
+    for s in fig["series"]:
+        return s["forms"]["mean"]["small_n"]["slope_range"]
+    return [2, 5]
+
+
+def _wrapping(w: dict | None) -> str:
+    if w is None:
+        return "–"
+    sizes = ", ".join(f"{int(n)}: {c}" for n, c in zip(w["x"], w["count"]))
+    return f"{w['total']} ({sizes})" if w["total"] else "0"
 
 
 def write_summary(runs: list[RunData], figures: dict[str, dict], out: Path) -> dict:
@@ -74,6 +127,16 @@ def write_summary(runs: list[RunData], figures: dict[str, dict], out: Path) -> d
         for key, name in (("size_exponent", "fig04_size_distribution"), ("inertia_exponent", "fig05_inertia"),
                           ("sharpness_exponent", "fig06_sharpness")):
             s[key] = next((x["fit"] for x in figures[name]["series"] if x["run_id"] == s["run_id"]), None)
+        # Both forms of M and of the sharpness: the default fit, every fit range with and without
+        # wrapping bridges, and the small-n values that tell the forms apart.
+        for quantity, name in (("inertia", "fig05_inertia"), ("sharpness", "fig06_sharpness")):
+            entry = _series(figures[name], s["run_id"])
+            forms = entry["forms"] if entry else {}
+            s[f"{quantity}_sum_exponent"] = forms["sum"]["fit"] if "sum" in forms else None
+            s[f"{quantity}_forms"] = {k: {"formula": f["formula"], "fit": f["fit"], "fits": f["fits"],
+                                          "small_n": f["small_n"]} for k, f in forms.items()}
+            if quantity == "inertia":
+                s["wrapping_bridges"] = entry["wrapping_bridges"] if entry else None
         t7 = next((x for x in figures["fig07_theta"]["series"] if x["run_id"] == s["run_id"]), None)
         s["theta_deg"] = {k: t7[k] for k in ("mean_theta_deg", "mean_theta_std_deg", "mean_theta_sem_deg", "peak_theta_deg")} if t7 else None
         t10 = next(x for x in figures["fig10_tetrahedra"]["series"] if x["run_id"] == s["run_id"])
@@ -85,7 +148,8 @@ def write_summary(runs: list[RunData], figures: dict[str, dict], out: Path) -> d
     rows = [head, "|" + " --- |" * (len(runs) + 1)]
 
     def row(name, cells):
-        rows.append(f"| {name} | " + " | ".join(cells) + " |")
+        # A '|' inside a formula would end the cell.
+        rows.append(f"| {name.replace('|', chr(92) + '|')} | " + " | ".join(cells) + " |")
 
     row("configurations (cycles)", [f"{s['configurations']} ({s['cycles'][0]:g}–{s['cycles'][1]:g})" for s in summaries])
     row("φ bulk", [_fmt(s["phi_bulk"], 4) for s in summaries])
@@ -98,13 +162,32 @@ def write_summary(runs: list[RunData], figures: dict[str, dict], out: Path) -> d
     row("bridges n ≥ 2 per configuration", [_fmt(s["multi_bridges_per_configuration"], 1) for s in summaries])
     row("unstabilised spheres / N", [_fmt(s["unstabilised_fraction"], 4) for s in summaries])
     row("p(n) exponent", [_fit(figures["fig04_size_distribution"], s["run_id"]) for s in summaries])
-    row("M(n) exponent", [_fit(figures["fig05_inertia"], s["run_id"]) for s in summaries])
-    row("sharpness(n) exponent", [_fit(figures["fig06_sharpness"], s["run_id"]) for s in summaries])
+    # M and the sharpness in both forms: the printed mean form first (the figures' top-level fit).
+    f5, f6 = figures["fig05_inertia"], figures["fig06_sharpness"]
+    ranges = " / ".join(f"{lo:g}–{hi:g}" for lo, hi in _ranges(f5))
+    for fig, what, forms in ((f5, "M(n)", (("mean", "M = (1/n)Σ|r×u|² as printed"), ("sum", "Σ|r×u|²"))),
+                             (f6, "sharpness(n)", (("mean", "max|Δr·u|/√M as printed"), ("sum", "max|Δr·u|/√Σ|r×u|²")))):
+        for form, formula in forms:
+            row(f"{what} exponent, {formula}", [_form_fit(fig, s["run_id"], form) for s in summaries])
+        for form, formula in forms:
+            row(f"{what} exponent, {formula}, n {ranges}", [_form_ranges(fig, s["run_id"], form, "without_wraps")
+                                                              for s in summaries])
+            row(f"{what} exponent, {formula}, n {ranges}, wrapping bridges included",
+                [_form_ranges(fig, s["run_id"], form, "with_wraps") for s in summaries])
+    for form, formula in (("mean", "M = (1/n)Σ|r×u|²"), ("sum", "Σ|r×u|²")):
+        lo, hi = _small_range(f5)
+        row(f"{formula}: M(2) / M(3) / M(3)/M(2) / slope n {lo:g}–{hi:g}", [_small_n(f5, s["run_id"], form)
+                                                                             for s in summaries])
+    row("wrapping bridges n ≥ 2 (all configurations; sizes)",
+        [_wrapping(s["wrapping_bridges"]) for s in summaries])
     row("θ peak (deg, KDE mode)", [_series_value(figures["fig07_theta"], s["run_id"], "peak_theta_deg", 1) for s in summaries])
     row("mean θ (deg)", [_fmt({"mean": s["theta_deg"]["mean_theta_deg"], "std": s["theta_deg"]["mean_theta_std_deg"],
                               "sem": s["theta_deg"]["mean_theta_sem_deg"]}, 2) if s["theta_deg"] else "–" for s in summaries])
     row("tetrahedron peak (σ³, KDE mode)", [f"{s['tetra_peak_volume']:.4f}" for s in summaries])
     note = ("\nValues are mean ± standard deviation over configurations (standard error of the mean in brackets, "
-            "valid if the configurations are independent); exponents ± bootstrap standard deviation over configurations.\n")
+            "valid if the configurations are independent); exponents ± bootstrap standard deviation over configurations. "
+            "M and the sharpness in both forms: the paper prints M = (1/n)Σ|r×u|² (and the sharpness with it); the "
+            "sum Σ|r×u|² = n M. Rows with several fit ranges give one exponent per range, in order; wrapping bridges "
+            "(closing around the periodic box) are left out unless the row says so.\n")
     (out / "summary.md").write_text("\n".join(rows) + "\n" + note)
     return {"runs": summaries}

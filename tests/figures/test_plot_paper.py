@@ -160,6 +160,142 @@ class PlotPaper(unittest.TestCase):
                 self.assertClose(s["y"][i], mean, f"{run} {column}({n})")
                 self.assertClose(s["yerr"][i], std, f"{run} {column}({n}) sd")
 
+    # --- both forms of M and of the sharpness ------------------------------------------------------
+    def test_stored_sum_forms_are_size_times_inertia_and_sharpness_over_root_size(self):
+        rows = self.db.execute("SELECT size, inertia, inertia_sum, sharpness, sharpness_sum FROM bridges").fetchall()
+        with_axis = 0
+        for size, m, m_sum, sharp, sharp_sum in rows:
+            self.assertEqual(m is None, m_sum is None, "the sum form is NULL exactly where M is")
+            self.assertEqual(sharp is None, sharp_sum is None)
+            if m is not None:
+                with_axis += 1
+                self.assertTrue(math.isclose(m_sum, size * m, rel_tol=1e-12, abs_tol=1e-15), f"n {size}: {m_sum} vs {size} × {m}")
+            if sharp is not None:
+                self.assertTrue(math.isclose(sharp_sum, sharp / math.sqrt(size), rel_tol=1e-12, abs_tol=1e-15))
+        self.assertGreater(with_axis, 100)
+
+    def test_both_forms_are_drawn_with_their_formulas_and_every_fit(self):
+        for name, mean_col, sum_col, shift in (("fig05_inertia", "inertia", "inertia_sum", 1.0),
+                                                ("fig06_sharpness", "sharpness", "sharpness_sum", -0.5)):
+            for s in self.fig(name)["series"]:
+                forms = s["forms"]
+                self.assertEqual((forms["mean"]["column"], forms["sum"]["column"]), (mean_col, sum_col))
+                self.assertIn("(1/n)Σ|r×u|²", forms["mean"]["formula"])
+                self.assertIn("Σ|r×u|²", forms["sum"]["formula"])
+                self.assertNotIn("(1/n)", forms["sum"]["formula"])
+                self.assertEqual(s["fit"], forms["mean"]["fit"], "the top-level fit is the printed form's")
+                # The sum form is n (or 1/√n) times the mean form bridge by bridge, so its exponent
+                # is the mean form's + 1 (− 1/2) in every fit: a fit of the wrong column breaks this.
+                for form in ("mean", "sum"):
+                    self.assertIsNotNone(forms[form]["fit"], f"{name} {s['run_id']} {form}: no fit")
+                    self.assertEqual(sorted(forms[form]["fits"]), ["10-40", "20-100", "5-20"])
+                self.assertAlmostEqual(forms["sum"]["fit"]["exponent"] - forms["mean"]["fit"]["exponent"], shift, places=9)
+                for key, fits in forms["mean"]["fits"].items():
+                    for wraps in ("without_wraps", "with_wraps"):
+                        a, b = fits[wraps], forms["sum"]["fits"][key][wraps]
+                        self.assertEqual(a is None, b is None, f"{name} {key} {wraps}")
+                        if a:
+                            self.assertEqual(a["range"], [float(v) for v in key.split("-")])
+                            self.assertAlmostEqual(b["exponent"] - a["exponent"], shift, places=9, msg=f"{name} {key} {wraps}")
+                self.assertIsNotNone(forms["mean"]["fits"]["5-20"]["without_wraps"])
+                self.assertIsNotNone(forms["mean"]["fits"]["10-40"]["without_wraps"])
+
+    def test_sum_forms_equal_per_configuration_means_of_the_stored_columns(self):
+        for run in self.shaken:
+            for name, column, n in (("fig05_inertia", "inertia_sum", 3), ("fig06_sharpness", "sharpness_sum", 2)):
+                f = self.series(name, run)["forms"]["sum"]
+                rows = self.db.execute(
+                    f"SELECT AVG(b.{column}) FROM bridges b JOIN configurations c ON c.config_id = b.config_id "
+                    "WHERE c.run_id = ? AND b.size = ? AND b.axis_defined = 1 AND b.wraps = 0 GROUP BY b.config_id", (run, n)).fetchall()
+                mean, std = _sql_mean_std([r[0] for r in rows])
+                i = f["x"].index(n)
+                self.assertClose(f["y"][i], mean, f"{run} {column}({n})")
+                self.assertClose(f["yerr"][i], std, f"{run} {column}({n}) sd")
+
+    def test_wrapping_bridges_are_counted_per_size_and_enter_only_the_with_wraps_fits(self):
+        seen_effect = False
+        for run in self.shaken:
+            want = self.db.execute(
+                "SELECT b.size, COUNT(*) FROM bridges b JOIN configurations c ON c.config_id = b.config_id "
+                "WHERE c.run_id = ? AND b.size >= 2 AND b.unstabilised = 0 AND b.wraps = 1 GROUP BY b.size ORDER BY b.size",
+                (run,)).fetchall()
+            for name in ("fig05_inertia", "fig06_sharpness"):
+                w = self.series(name, run)["wrapping_bridges"]
+                self.assertEqual(list(zip(w["x"], w["count"])), [(float(n), k) for n, k in want])
+                self.assertEqual(w["total"], sum(k for _, k in want))
+            # A wrapping bridge with an axis inside n 5-20 changes the with-wraps fit of that range.
+            inside = self.db.execute(
+                "SELECT COUNT(*) FROM bridges b JOIN configurations c ON c.config_id = b.config_id WHERE c.run_id = ? "
+                "AND b.wraps = 1 AND b.axis_defined = 1 AND b.size BETWEEN 5 AND 20", (run,)).fetchone()[0]
+            fits = self.series("fig05_inertia", run)["forms"]["sum"]["fits"]["5-20"]
+            if inside:
+                seen_effect = True
+                self.assertNotAlmostEqual(fits["with_wraps"]["exponent"], fits["without_wraps"]["exponent"], places=9)
+            else:
+                self.assertEqual(fits["with_wraps"]["exponent"], fits["without_wraps"]["exponent"])
+        if not seen_effect:
+            self.skipTest("no wrapping bridge of n 5-20 in the small database: the with-wraps fits equal the others")
+
+    def test_small_n_values_of_both_forms(self):
+        for run in self.shaken:
+            forms = self.series("fig05_inertia", run)["forms"]
+            for key in ("mean", "sum"):
+                f, v = forms[key], forms[key]["small_n"]
+                self.assertEqual(v["n2"], f["y"][f["x"].index(2)])
+                self.assertEqual(v["n3"], f["y"][f["x"].index(3)])
+                self.assertAlmostEqual(v["ratio_n3_n2"], v["n3"] / v["n2"], places=12)
+                self.assertEqual(v["slope_range"], [2, 5])
+            self.assertAlmostEqual(forms["sum"]["small_n"]["n2"], 2 * forms["mean"]["small_n"]["n2"], places=12)
+            self.assertAlmostEqual(forms["sum"]["small_n"]["ratio_n3_n2"], 1.5 * forms["mean"]["small_n"]["ratio_n3_n2"], places=9)
+            self.assertAlmostEqual(forms["sum"]["small_n"]["slope"] - forms["mean"]["small_n"]["slope"], 1.0, places=9)
+            # Two touching spheres lie across their axis at ±σ/2: M ≈ 1/4 as printed, 1/2 as the sum.
+            self.assertGreater(forms["mean"]["small_n"]["n2"], 0.15)
+            self.assertLess(forms["mean"]["small_n"]["n2"], 0.26)
+
+    def test_summary_has_both_forms(self):
+        summary = {r["run_id"]: r for r in json.loads((self.out / "summary.json").read_text())["runs"]}
+        md = (self.out / "summary.md").read_text()
+        for run in self.shaken:
+            s = summary[run]
+            for quantity, name in (("inertia", "fig05_inertia"), ("sharpness", "fig06_sharpness")):
+                forms = self.series(name, run)["forms"]
+                self.assertEqual(s[f"{quantity}_exponent"]["exponent"], forms["mean"]["fit"]["exponent"])
+                self.assertEqual(s[f"{quantity}_sum_exponent"]["exponent"], forms["sum"]["fit"]["exponent"])
+                self.assertEqual(s[f"{quantity}_forms"]["sum"]["small_n"], forms["sum"]["small_n"])
+            self.assertEqual(s["wrapping_bridges"], self.series("fig05_inertia", run)["wrapping_bridges"])
+        for label in ("M(n) exponent, M = (1/n)Σ\\|r×u\\|² as printed |", "M(n) exponent, Σ\\|r×u\\|² |",
+                      "sharpness(n) exponent, max\\|Δr·u\\|/√Σ\\|r×u\\|² |", "n 5–20 / 10–40 / 20–100, wrapping bridges included |",
+                      "Σ\\|r×u\\|²: M(2) / M(3) / M(3)/M(2) / slope n 2–5 |", "wrapping bridges n ≥ 2"):
+            self.assertIn(label, md)
+        # Every table row has as many cells as the header: no formula's '|' splits a cell.
+        lines = [line for line in md.splitlines() if line.startswith("|")]
+        cells = {len(line.replace("\\|", "").split("|")) for line in lines}
+        self.assertEqual(len(cells), 1, cells)
+
+    def test_a_database_without_the_sum_columns_gives_the_same_sum_forms(self):
+        # A store database of schema version 2: the two columns dropped again, migration 3 forgotten.
+        with tempfile.TemporaryDirectory(prefix="plot-paper-v2-") as tmp:
+            tmp = Path(tmp)
+            old = tmp / "v2.db"
+            with sqlite3.connect(f"file:{DB}?mode=ro", uri=True) as src, sqlite3.connect(old) as dst:
+                src.backup(dst)
+            with sqlite3.connect(old) as db:
+                db.execute("ALTER TABLE bridges DROP COLUMN inertia_sum")
+                db.execute("ALTER TABLE bridges DROP COLUMN sharpness_sum")
+                db.execute("DELETE FROM schema_migrations WHERE version = 3")
+            r = subprocess.run([sys.executable, str(TOOL), "--db", str(old), "--out", str(tmp / "out"), "--bootstrap", "5",
+                                "--formats", "png"], capture_output=True, text=True, timeout=120)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            for name in ("fig05_inertia", "fig06_sharpness"):
+                got = {s["run_id"]: s for s in json.loads((tmp / "out" / f"{name}.json").read_text())["series"]}
+                for run in self.shaken:
+                    want = self.series(name, run)["forms"]["sum"]
+                    have = got[run]["forms"]["sum"]
+                    self.assertEqual(have["x"], want["x"])
+                    for a, b in zip(have["y"], want["y"]):
+                        self.assertTrue(math.isclose(a, b, rel_tol=1e-12), f"{name} {run}: {a} vs {b}")
+                    self.assertAlmostEqual(have["fit"]["exponent"], want["fit"]["exponent"], places=9)
+
     def test_theta_density_bin_equals_sql_count(self):
         lo, hi = 15.0, 20.0
         for run in self.shaken:
