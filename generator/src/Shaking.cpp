@@ -35,26 +35,24 @@ double seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_cloc
   return std::chrono::duration<double>(b - a).count();
 }
 
+// The paper makes its three packings with three amplitudes and nothing else changed ("the nature
+// of the steady state is dictated by ... the shaking amplitude"), so the presets share one
+// compression and one drop-and-roll path and differ only in A. The shared set is the one of the
+// amplitude scan in docs/shaking.md ("One parameter set, A alone") whose A range spans
+// φ = 0.560 to 0.595 with ⟨Z⟩ inside 4.6 ± 0.1 at both ends: a compression long enough that a
+// small amplitude still compacts (with a short one φ saturates below A ≈ 0.03) and δ = 0.5σ,
+// the smallest path whose ⟨Z⟩ stays at or above 4.5 at the loose end.
+constexpr int kPresetMonteCarloSweeps = 1200;
+constexpr double kPresetPathBudget = 0.5;
+
 struct Preset {
   const char* name;
   double amplitude;
-  int mc_sweeps;
-  double path_budget;
 };
-// Calibrated at N = 2200 in the 6σ × 6σ box, seed 1, on the long-run steady state
-// (docs/shaking.md: short scans, then 3 000–10 500-cycle runs, because the two dense states
-// keep compacting for ~1 500 cycles). Below A ≈ 0.03 the amplitude barely moves φ, so the
-// denser states take their compaction from longer compressions. The loosest needs only 150
-// sweeps (A = 0.08 with 250 gave the same φ at 1.3× the cost of a cycle: more turns in the drop
-// and roll). The densest shares phi0.580's amplitude and takes part of its compaction from a
-// shorter drop-and-roll path (δ = 0.2σ) instead of a longer compression: at A = 0.012 with 900
-// sweeps the 6σ bed crystallised for thousands of cycles in 2 of 3 seeds, at A = 0.025 with
-// 1 300 sweeps its crystals melted within ~200 cycles, and with δ = 0.2σ and 700 sweeps it did
-// not crystallise in two 10 500-cycle seeds, at ~55 % of the cost (docs/crystallinity.md).
 constexpr Preset kPresets[] = {
-    {"phi0.560", 0.05, 150, 0.5},
-    {"phi0.580", 0.025, 650, 0.5},
-    {"phi0.595", 0.025, 700, 0.2},
+    {"phi0.560", 0.16},
+    {"phi0.580", 0.06},
+    {"phi0.595", 0.02},
 };
 
 }  // namespace
@@ -83,8 +81,8 @@ void applyPreset(const std::string& name, ShakingParameters& params) {
   for (const auto& p : kPresets) {
     if (name != p.name) continue;
     params.amplitude = p.amplitude;
-    params.compression.sweeps = p.mc_sweeps;
-    params.settle.path_budget = p.path_budget;
+    params.compression.sweeps = kPresetMonteCarloSweeps;
+    params.settle.path_budget = kPresetPathBudget;
     params.preset = name;
     return;
   }

@@ -388,6 +388,27 @@ TEST(Expansion, StretchesHeightsAboveTheBasePlaneOnly) {
   EXPECT_THROW(expand(packing, cells, std::nan(""), 0.5), InvalidGeometry);
 }
 
+// The paper's three packings differ only in the shaking amplitude: every other parameter of the
+// presets must be the same, and the amplitude must order them (smaller A, denser steady state).
+TEST(Shaking, PresetsDifferOnlyInTheAmplitude) {
+  std::vector<std::map<std::string, std::string>> described;
+  std::vector<double> amplitudes;
+  for (const auto& name : presetNames()) {
+    ShakingParameters p;
+    applyPreset(name, p);
+    amplitudes.push_back(p.amplitude);
+    auto d = describe(p);
+    d.erase("amplitude");
+    d.erase("preset");
+    described.push_back(d);
+  }
+  ASSERT_EQ(described.size(), 3u);
+  for (std::size_t i = 1; i < described.size(); ++i) {
+    EXPECT_EQ(described[i], described[0]) << presetNames()[i] << " differs from " << presetNames()[0] << " in more than A";
+    EXPECT_LT(amplitudes[i], amplitudes[i - 1]) << "denser presets take smaller amplitudes";
+  }
+}
+
 TEST(Shaking, ParametersAndPresetsAreChecked) {
   ShakingParameters p;
   for (const auto& name : presetNames()) {

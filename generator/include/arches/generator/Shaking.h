@@ -44,8 +44,9 @@ struct ShakingParameters {
 // Throws InvalidGeometry naming the bad value.
 void validate(const ShakingParameters& params);
 
-// Named calibrated settings (docs/shaking.md): "phi0.560", "phi0.580", "phi0.595". Sets the
-// amplitude and the compression effort; throws InvalidGeometry for an unknown name.
+// Named calibrated settings (docs/shaking.md): "phi0.560", "phi0.580", "phi0.595". They share
+// every parameter but the amplitude: each sets A, and the one compression length and drop-and-roll
+// path δ of the family; throws InvalidGeometry for an unknown name.
 void applyPreset(const std::string& name, ShakingParameters& params);
 std::vector<std::string> presetNames();
 
