@@ -33,7 +33,7 @@ def copies(configs, count, run_id):
 RESULT_COLUMNS = ("phi_bulk, z_mean_eq1, z_mean_contacts, p_alpha0, p_alpha1, p_alpha2, p_alpha3, "
                   "n_unstabilised, n_bridges, n_stabilised")
 BRIDGE_COLUMNS = ("label, size, base_count, members, base, com_x, com_y, com_z, axis_x, axis_y, axis_z, "
-                  "theta, inertia, sharpness, string_like")
+                  "theta, inertia, sharpness, string_like, inertia_sum, sharpness_sum")
 
 
 def same(a, b):
@@ -95,6 +95,9 @@ class EndToEnd(PipelineTest):
                     if b.get("axis_defined"):
                         self.assertTrue(same(row[11], b.get("theta", 0.0)), f"theta {row[11]} vs {b.get('theta')}")
                         self.assertTrue(same(row[12], b.get("inertia", 0.0)))
+                        self.assertTrue(same(row[15], b.get("inertia_sum", 0.0)), f"inertia_sum {row[15]} vs {b}")
+                        if b.get("size", 0) > 1:
+                            self.assertTrue(same(row[16], b.get("sharpness_sum", 0.0)))
                     self.assertEqual(bool(row[14]), bool(b.get("string_like", False)))
                 analysed += 1
         self.assertEqual(analysed, 16)
