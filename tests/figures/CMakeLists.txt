@@ -27,6 +27,13 @@ add_test(NAME figures.statistics
          WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(figures.statistics PROPERTIES TIMEOUT 60 ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
 
+# The packing comparison (figures/compare_packings.py): two-sample tests by hand, seeds grouped into
+# packings on synthetic runs with a known shift.
+add_test(NAME figures.comparison
+         COMMAND ${ARCHES_PYTHON} -m unittest -v test_comparison
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(figures.comparison PROPERTIES TIMEOUT 60 ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
+
 # Bond-order crystallinity (scripts/crystallinity.py): harmonics against closed forms, FCC / ideal-gas
 # references, and a fresh sequential deposit when the generator is built.
 add_test(NAME figures.crystallinity
