@@ -155,7 +155,7 @@ TEST(BridgeGeometry, LinearStringOfKSpheresHasKPlusTwoBaseSpheres) {
     EXPECT_NEAR(br.inertia(), (k * k - 1) / 12.0, 1e-12);  // points 0..k-1 about their mean
     EXPECT_NEAR(br.inertia_sum(), k * (k * k - 1) / 12.0, 1e-12);
     EXPECT_NEAR(br.com_x(), 1.5 + (k - 1) / 2.0, 1e-12);
-    EXPECT_NEAR(a.z_mean_eq1(), 4.0 + 2.0 / k, 1e-12);     // ends α = 1, middles α = 2
+    EXPECT_NEAR(a.z_mean_eq1(), 4.0 + 2.0 / k, 1e-12);  // ends α = 1, middles α = 2
     EXPECT_NEAR(a.z_mean_contacts(), a.z_mean_eq1(), 1e-12);
     EXPECT_NEAR(a.p_alpha(1), 2.0 / k, 1e-12);
     EXPECT_EQ(a.size_counts(k), 1u);

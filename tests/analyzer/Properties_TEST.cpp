@@ -173,7 +173,8 @@ TEST(Properties, SumFormsAreNTimesMAndSharpnessOverRootN) {
     for (const v1::Bridge& b : a.bridges()) {
       const double n = b.size();
       EXPECT_NEAR(b.inertia_sum(), n * b.inertia(), 1e-12 * (1 + b.inertia_sum())) << "bridge " << b.label();
-      EXPECT_NEAR(b.sharpness_sum(), b.sharpness() / std::sqrt(n), 1e-12 * (1 + b.sharpness())) << "bridge " << b.label();
+      EXPECT_NEAR(b.sharpness_sum(), b.sharpness() / std::sqrt(n), 1e-12 * (1 + b.sharpness()))
+          << "bridge " << b.label();
       if (b.size() == 1) {
         EXPECT_EQ(b.sharpness_sum(), 0.0);
       }

@@ -71,8 +71,8 @@ TEST(Schema, AVersion2DatabaseGainsTheSumFormsAndKeepsItsRows) {
   EXPECT_EQ(migrate(db), latestSchemaVersion());
   EXPECT_EQ(count(db, "SELECT COUNT(*) FROM schema_migrations WHERE version = 3"), 1);
   // The old rows are still there, with the sum forms filled from their own columns.
-  Statement old = db.prepare(
-      "SELECT size, inertia, sharpness, inertia_sum, sharpness_sum, members FROM bridges WHERE label = 0");
+  Statement old =
+      db.prepare("SELECT size, inertia, sharpness, inertia_sum, sharpness_sum, members FROM bridges WHERE label = 0");
   ASSERT_TRUE(old.step());
   EXPECT_EQ(old.columnInt(0), 4);
   EXPECT_DOUBLE_EQ(old.columnDouble(1), 1.25);
@@ -91,8 +91,9 @@ TEST(Schema, AVersion2DatabaseGainsTheSumFormsAndKeepsItsRows) {
   const auto result = smallResult("stream-a", 0, config);
   const StreamRecord stream = writer.ensureStream("stream-a", v1::STREAM_KIND_RUN, result.analysis().request());
   EXPECT_EQ(writer.store(stream.analysis_id, result, config), SqliteWriter::Outcome::Stored);
-  Statement fresh = db.prepare("SELECT inertia, inertia_sum, sharpness, sharpness_sum FROM bridges "
-                               "WHERE analysis_id = ?1 AND label = 0");
+  Statement fresh = db.prepare(
+      "SELECT inertia, inertia_sum, sharpness, sharpness_sum FROM bridges "
+      "WHERE analysis_id = ?1 AND label = 0");
   fresh.bind(1, stream.analysis_id);
   ASSERT_TRUE(fresh.step());
   EXPECT_DOUBLE_EQ(fresh.columnDouble(0), 0.1);

@@ -66,7 +66,7 @@ v1::AnalysedResult smallResult(const std::string& stream, std::uint64_t item, co
   b0->set_theta(0.25);
   b0->set_inertia(0.1);
   b0->set_sharpness(1.5);
-  b0->set_inertia_sum(0.2);                   // n M
+  b0->set_inertia_sum(0.2);                     // n M
   b0->set_sharpness_sum(1.5 / std::sqrt(2.0));  // sharpness / √n
   auto* b1 = a.add_bridges();
   b1->set_label(1);
