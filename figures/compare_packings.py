@@ -29,11 +29,12 @@ def main() -> int:
     if not args.slab > 0:
         parser.error(f"--slab {args.slab} must be positive")
     try:
-        runs = load_runs(Store(args.db), args.runs.split(",") if args.runs else None)
-    except StoreError as e:
+        store = Store(args.db)
+        runs = load_runs(store, args.runs.split(",") if args.runs else None)
+        result = compare(runs, args.slab, store)
+    except (StoreError, ValueError) as e:
         print(f"compare_packings: error: {e}", file=sys.stderr)
         return 2
-    result = compare(runs, args.slab)
     text = markdown(result)
     sys.stdout.write(text)
     if args.markdown:

@@ -12,8 +12,8 @@ import math
 
 import numpy as np
 
-from .statistics import smoothed_mode
-from .store import RunData
+from .statistics import power_law_fit, smoothed_mode
+from .store import RunData, Store
 
 THETA_BANDWIDTH_DEG = 2.0   # kernel width of the θ mode: wider than the 1° bins, narrower than the peak
 
@@ -121,12 +121,73 @@ def ks_two_sample(a, b) -> dict:
     return {"D": d, "p": min(max(p, 0.0), 1.0), "n_a": len(a), "n_b": len(b)}
 
 
+# Mehta, Barker & Luck (J. Stat. Mech. 2004) describe linear bridges with an exponential length
+# distribution and complex ones with a power law. Linear here: the bonds (mutually stable pairs)
+# form a path — a tree (n − 1 bonds) in which no member has more than two mutual supports (a
+# member's α is its number of bonds). Everything else is complex.
+LINEAR_EXPONENTIAL_FIT = (2, 12)    # sizes of the exponential fit of linear bridges
+COMPLEX_POWER_FIT = (4, 40)         # sizes of the power-law fit of complex ones
+
+BRIDGE_CLASS_SQL = """
+SELECT b.config_id, b.label, b.size, b.mutual_pairs, m.max_alpha
+FROM bridge_rows b
+JOIN chosen ch ON ch.config_id = b.config_id AND ch.analysis_id = b.analysis_id
+JOIN configurations c ON c.config_id = b.config_id
+JOIN (SELECT s.analysis_id, s.config_id, s.bridge, MAX(s.alpha) AS max_alpha
+      FROM spheres s JOIN chosen ch2 ON ch2.config_id = s.config_id AND ch2.analysis_id = s.analysis_id
+      JOIN configurations c2 ON c2.config_id = s.config_id
+      WHERE c2.run_id = :run AND s.fixed = 0
+      GROUP BY s.analysis_id, s.config_id, s.bridge) m
+  ON m.analysis_id = b.analysis_id AND m.config_id = b.config_id AND m.bridge = b.label
+WHERE c.run_id = :run AND b.size >= 2 AND b.unstabilised = 0
+"""
+
+
+def exponential_fit(n: np.ndarray, y: np.ndarray, lo: float, hi: float) -> dict | None:
+    """Least-squares line through (n, ln y) on lo <= n <= hi, y > 0: y ∝ exp(−n / length)."""
+    use = (n >= lo) & (n <= hi) & (y > 0)
+    if use.sum() < 3:
+        return None
+    slope, _ = np.polyfit(n[use], np.log(y[use]), 1)
+    return {"decay_length": float(-1.0 / slope) if slope < 0 else float("inf"), "slope": float(slope),
+            "range": [float(lo), float(hi)], "points": int(use.sum())}
+
+
+def bridge_classes(store: Store, run: RunData) -> dict:
+    """Linear and complex bridges of one run: their share of bridges and of spheres in bridges,
+    their size distributions p(n) = n N(n) / N, an exponential fit to the linear and a power law to
+    the complex ones (the same fits applied to both classes, so either description can fail)."""
+    rows = store.db.execute(BRIDGE_CLASS_SQL, {"run": run.run_id}).fetchall()
+    size = np.array([r["size"] for r in rows], dtype=int)
+    pairs = np.array([-1 if r["mutual_pairs"] is None else r["mutual_pairs"] for r in rows], dtype=int)
+    max_alpha = np.array([r["max_alpha"] for r in rows], dtype=int)
+    if len(rows) and (pairs < 0).any():
+        raise ValueError(f"run {run.run_id} has bridges without mutual_pairs: cannot classify them")
+    linear = (pairs == size - 1) & (max_alpha <= 2)
+    stabilised = float(np.nansum(run.n_stabilised)) or 1.0
+    n_max = int(size.max()) if len(size) else 2
+    sizes = np.arange(n_max + 1, dtype=float)
+    out = {"bridges": int(len(size)), "linear_share_of_bridges": float(linear.mean()) if len(size) else float("nan"),
+           "linear_share_of_spheres": float(size[linear].sum() / size.sum()) if len(size) else float("nan")}
+    for name, mask in (("linear", linear), ("complex", ~linear)):
+        counts = np.bincount(size[mask], minlength=n_max + 1).astype(float)
+        p = sizes * counts / stabilised
+        out[name] = {"p_n": p.tolist(),
+                     "exponential": exponential_fit(sizes, p, *LINEAR_EXPONENTIAL_FIT),
+                     "power_law": power_law_fit(sizes, p, *COMPLEX_POWER_FIT),
+                     "largest": int(size[mask].max()) if mask.any() else 0}
+        if out[name]["power_law"]:
+            out[name]["power_law"].pop("x_used", None)
+    return out
+
+
 SCALARS = ("phi", "z", "p0", "in_bridges", "theta_mean", "theta_mode", "theta_n2", "theta_n5plus",
            "sharpness_n2", "tetra_mean", "tetra_median")
 
 
-def compare(runs: list[RunData], slab: float = 10.0) -> dict:
-    """Every packing's descriptors over seeds, and the shifts from the loosest to the densest."""
+def compare(runs: list[RunData], slab: float = 10.0, store: Store | None = None) -> dict:
+    """Every packing's descriptors over seeds, and the shifts from the loosest to the densest; with
+    the store, the linear and complex bridge classes of each packing too."""
     groups = group_packings(runs)
     if not groups:
         return {"packings": {}, "shift": None}
@@ -145,6 +206,9 @@ def compare(runs: list[RunData], slab: float = 10.0) -> dict:
         for name in ("bridges_per_volume", "theta_by_slab"):
             matrix = np.array([r[name] for r in rows], dtype=float)
             summary[name] = [dict(zip(("mean", "se"), seed_mean(matrix[:, j])[:2])) for j in range(matrix.shape[1])]
+        if store is not None:
+            classes = [bridge_classes(store, r) for r in members]
+            summary["classes"] = _pool_classes(classes)
         packings[key] = summary
     keys = list(groups)
     loose, dense = keys[0], keys[-1]
@@ -155,6 +219,26 @@ def compare(runs: list[RunData], slab: float = 10.0) -> dict:
                                       np.concatenate([r["theta_values"] for r in per_run[dense]]))
     return {"slab_edges": edges.tolist(), "packings": packings, "shift": shift,
             "error": "standard error over seeds (runs of one packing that differ only in their seed)"}
+
+
+def _pool_classes(classes: list[dict]) -> dict:
+    """The class statistics of one packing: shares over seeds, fits to the seed-averaged p(n)."""
+    pooled = {}
+    for share in ("linear_share_of_bridges", "linear_share_of_spheres"):
+        pooled[share] = dict(zip(("mean", "se"), seed_mean([c[share] for c in classes])[:2]))
+    for name in ("linear", "complex"):
+        width = max(len(c[name]["p_n"]) for c in classes)
+        p = np.zeros(width)
+        for c in classes:
+            p[:len(c[name]["p_n"])] += np.asarray(c[name]["p_n"]) / len(classes)
+        sizes = np.arange(width, dtype=float)
+        fit = power_law_fit(sizes, p, *COMPLEX_POWER_FIT)
+        if fit:
+            fit.pop("x_used", None)
+        pooled[name] = {"p_n": p.tolist(), "exponential": exponential_fit(sizes, p, *LINEAR_EXPONENTIAL_FIT),
+                        "power_law": fit, "largest": max(c[name]["largest"] for c in classes),
+                        "fraction_of_spheres": float(p.sum())}
+    return pooled
 
 
 def markdown(result: dict) -> str:
@@ -175,7 +259,10 @@ def markdown(result: dict) -> str:
               "| descriptor | shift ± SE | t | dof |", "|---|---|---|---|"]
     for name in SCALARS:
         w = sh[name]
-        lines.append(f"| {name} | {w['shift']:+.4g} ± {w['se']:.2g} | {w['t']:.2f} | {w['dof']:.1f} |")
+        if w["se"] == w["se"]:
+            lines.append(f"| {name} | {w['shift']:+.4g} ± {w['se']:.2g} | {w['t']:.2f} | {w['dof']:.1f} |")
+        else:
+            lines.append(f"| {name} | {w['shift']:+.4g} (one seed: no error) | – | – |")
     ks = sh["theta_ks"]
     lines += ["", f"θ of every bridge, pooled over seeds: KS D = {ks['D']:.4f}, p = {ks['p']:.3g} "
               f"({ks['n_a']} and {ks['n_b']} bridges; bridges of one configuration are correlated, so p is a lower bound)."]
@@ -188,5 +275,19 @@ def markdown(result: dict) -> str:
         row += [fmt(s["bridges_per_volume"][j], 4) for s in packings.values()]
         row += [fmt(s["theta_by_slab"][j], 2) for s in packings.values()]
         lines.append("| " + " | ".join(row) + " |")
+    if all("classes" in s for s in packings.values()):
+        lines += ["", f"Linear bridges (bonds form a path) and complex ones; p(n) = n N(n) / N averaged over seeds, "
+                  f"exponential fit on n = {LINEAR_EXPONENTIAL_FIT[0]}–{LINEAR_EXPONENTIAL_FIT[1]}, "
+                  f"power law on n = {COMPLEX_POWER_FIT[0]}–{COMPLEX_POWER_FIT[1]}:", "",
+                  "| packing | linear / bridges | linear / spheres in bridges | linear: decay length | linear: power exponent | "
+                  "complex: decay length | complex: power exponent | largest linear | largest complex |",
+                  "|" + "---|" * 9]
+        for key, s in packings.items():
+            c = s["classes"]
+            get = lambda cls, fit, k: (f"{c[cls][fit][k]:.2f}" if c[cls][fit] else "–")  # noqa: E731
+            lines.append(f"| {key} | {fmt(c['linear_share_of_bridges'], 3)} | {fmt(c['linear_share_of_spheres'], 3)} | "
+                         f"{get('linear', 'exponential', 'decay_length')} | {get('linear', 'power_law', 'exponent')} | "
+                         f"{get('complex', 'exponential', 'decay_length')} | {get('complex', 'power_law', 'exponent')} | "
+                         f"{c['linear']['largest']} | {c['complex']['largest']} |")
     return "\n".join(lines) + "\n"
 

@@ -33,6 +33,10 @@ add_test(NAME figures.comparison
          COMMAND ${ARCHES_PYTHON} -m unittest -v test_comparison
          WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(figures.comparison PROPERTIES TIMEOUT 60 ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
+if(TARGET arches-generator AND TARGET arches-analyzer AND TARGET arches-store)
+  set_tests_properties(figures.comparison PROPERTIES FIXTURES_REQUIRED figures_small_db
+                       ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;ARCHES_SMALL_DATA=${small_data}")
+endif()
 
 # Bond-order crystallinity (scripts/crystallinity.py): harmonics against closed forms, FCC / ideal-gas
 # references, and a fresh sequential deposit when the generator is built.

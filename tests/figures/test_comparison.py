@@ -3,6 +3,7 @@ against hand-computed values, and the grouping of seeds into packings on synthet
 shift is known by construction."""
 
 import math
+import os
 import sys
 import unittest
 from pathlib import Path
@@ -12,7 +13,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "figures"))
 
 from paperfigs.comparison import compare, group_packings, ks_two_sample, markdown, welch  # noqa: E402
-from paperfigs.store import RunData  # noqa: E402
+from paperfigs.store import RunData, Store, load_runs  # noqa: E402
 
 
 def synthetic_run(run_id, amplitude, preset, thetas_deg, com_z, phi=0.58, configurations=4):
@@ -110,6 +111,28 @@ class Compare(unittest.TestCase):
         self.assertAlmostEqual(dense["bridges_per_volume"][2]["mean"], 0.0, places=12)
         self.assertAlmostEqual(dense["theta_by_slab"][0]["mean"], 19.0, places=9)
         self.assertIn("Shift phi0.560 → phi0.595", markdown(result))
+
+
+@unittest.skipUnless(os.environ.get("ARCHES_SMALL_DATA"), "needs the small database (ctest fixture figures_small_db)")
+class BridgeClassesOnTheSmallDatabase(unittest.TestCase):
+    """Linear and complex bridges from a real store: the classes partition the bridges."""
+
+    def test_classes_partition_the_spheres_in_bridges(self):
+        store = Store(Path(os.environ["ARCHES_SMALL_DATA"]) / "arches.db")
+        runs = load_runs(store)
+        result = compare(runs, 10.0, store)
+        self.assertEqual(len(result["packings"]), 3)
+        for key, packing in result["packings"].items():
+            c = packing["classes"]
+            self.assertGreaterEqual(c["linear_share_of_bridges"]["mean"], 0.0)
+            self.assertLessEqual(c["linear_share_of_bridges"]["mean"], 1.0)
+            # Every sphere in a bridge of n >= 2 is in exactly one class.
+            total = c["linear"]["fraction_of_spheres"] + c["complex"]["fraction_of_spheres"]
+            self.assertAlmostEqual(total, packing["in_bridges"]["mean"], places=9, msg=key)
+            # A pair has one bond and α = 1 at both ends: every n = 2 bridge is linear.
+            self.assertEqual(c["complex"]["p_n"][2], 0.0, msg=key)
+            self.assertGreater(c["linear"]["p_n"][2], 0.0, msg=key)
+        self.assertIn("Linear bridges", markdown(result))
 
 
 if __name__ == "__main__":
