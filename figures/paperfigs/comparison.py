@@ -167,7 +167,11 @@ def bridge_classes(store: Store, run: RunData) -> dict:
     stabilised = float(np.nansum(run.n_stabilised)) or 1.0
     n_max = int(size.max()) if len(size) else 2
     sizes = np.arange(n_max + 1, dtype=float)
-    out = {"bridges": int(len(size)), "linear_share_of_bridges": float(linear.mean()) if len(size) else float("nan"),
+    # The identity ⟨α⟩ = 6 − ⟨Z⟩ = 2 (f − B + L): f spheres in bridges, B bridges and L independent
+    # loops (bonds beyond a tree) per sphere, all over stabilised spheres.
+    out = {"f": float(size.sum()) / stabilised, "B": len(size) / stabilised,
+           "L": float((pairs - (size - 1)).sum()) / stabilised,
+           "bridges": int(len(size)), "linear_share_of_bridges": float(linear.mean()) if len(size) else float("nan"),
            "linear_share_of_spheres": float(size[linear].sum() / size.sum()) if len(size) else float("nan")}
     for name, mask in (("linear", linear), ("complex", ~linear)):
         counts = np.bincount(size[mask], minlength=n_max + 1).astype(float)
@@ -224,7 +228,7 @@ def compare(runs: list[RunData], slab: float = 10.0, store: Store | None = None)
 def _pool_classes(classes: list[dict]) -> dict:
     """The class statistics of one packing: shares over seeds, fits to the seed-averaged p(n)."""
     pooled = {}
-    for share in ("linear_share_of_bridges", "linear_share_of_spheres"):
+    for share in ("f", "B", "L", "linear_share_of_bridges", "linear_share_of_spheres"):
         pooled[share] = dict(zip(("mean", "se"), seed_mean([c[share] for c in classes])[:2]))
     for name in ("linear", "complex"):
         width = max(len(c[name]["p_n"]) for c in classes)
@@ -279,13 +283,15 @@ def markdown(result: dict) -> str:
         lines += ["", f"Linear bridges (bonds form a path) and complex ones; p(n) = n N(n) / N averaged over seeds, "
                   f"exponential fit on n = {LINEAR_EXPONENTIAL_FIT[0]}–{LINEAR_EXPONENTIAL_FIT[1]}, "
                   f"power law on n = {COMPLEX_POWER_FIT[0]}–{COMPLEX_POWER_FIT[1]}:", "",
-                  "| packing | linear / bridges | linear / spheres in bridges | linear: decay length | linear: power exponent | "
+                  "| packing | f | B | L | 2 (f − B + L) | 6 − ⟨Z⟩ | linear / bridges | linear / spheres in bridges | linear: decay length | linear: power exponent | "
                   "complex: decay length | complex: power exponent | largest linear | largest complex |",
-                  "|" + "---|" * 9]
+                  "|" + "---|" * 14]
         for key, s in packings.items():
             c = s["classes"]
+            identity = 2 * (c["f"]["mean"] - c["B"]["mean"] + c["L"]["mean"])
             get = lambda cls, fit, k: (f"{c[cls][fit][k]:.2f}" if c[cls][fit] else "–")  # noqa: E731
-            lines.append(f"| {key} | {fmt(c['linear_share_of_bridges'], 3)} | {fmt(c['linear_share_of_spheres'], 3)} | "
+            lines.append(f"| {key} | {fmt(c['f'], 3)} | {fmt(c['B'], 4)} | {fmt(c['L'], 4)} | {identity:.3f} | "
+                         f"{6 - s['z']['mean']:.3f} | {fmt(c['linear_share_of_bridges'], 3)} | {fmt(c['linear_share_of_spheres'], 3)} | "
                          f"{get('linear', 'exponential', 'decay_length')} | {get('linear', 'power_law', 'exponent')} | "
                          f"{get('complex', 'exponential', 'decay_length')} | {get('complex', 'power_law', 'exponent')} | "
                          f"{c['linear']['largest']} | {c['complex']['largest']} |")

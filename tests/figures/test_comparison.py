@@ -129,6 +129,10 @@ class BridgeClassesOnTheSmallDatabase(unittest.TestCase):
             # Every sphere in a bridge of n >= 2 is in exactly one class.
             total = c["linear"]["fraction_of_spheres"] + c["complex"]["fraction_of_spheres"]
             self.assertAlmostEqual(total, packing["in_bridges"]["mean"], places=9, msg=key)
+            # ⟨α⟩ = 6 − ⟨Z⟩ = 2 (f − B + L) holds exactly per configuration, so also in the means
+            # weighted by stabilised spheres (the small runs have no unstabilised sphere).
+            identity = 2 * (c["f"]["mean"] - c["B"]["mean"] + c["L"]["mean"])
+            self.assertAlmostEqual(identity, 6 - packing["z"]["mean"], places=6, msg=key)
             # A pair has one bond and α = 1 at both ends: every n = 2 bridge is linear.
             self.assertEqual(c["complex"]["p_n"][2], 0.0, msg=key)
             self.assertGreater(c["linear"]["p_n"][2], 0.0, msg=key)
