@@ -14,7 +14,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from paperfigs.comparison import compare, markdown  # noqa: E402
+from paperfigs.comparison import compare, json_ready, markdown  # noqa: E402
 from paperfigs.store import Store, StoreError, load_runs  # noqa: E402
 
 
@@ -40,7 +40,7 @@ def main() -> int:
     if args.markdown:
         Path(args.markdown).write_text(text)
     if args.json:
-        Path(args.json).write_text(json.dumps(result, indent=1, allow_nan=True))
+        Path(args.json).write_text(json.dumps(json_ready(result), indent=1))
     return 0
 
 

@@ -5,6 +5,7 @@ with the plotted numbers as JSON beside each image and a summary table of the pa
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 from pathlib import Path
 
@@ -12,6 +13,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from paperfigs import figures as F  # noqa: E402
 from paperfigs.bridge_pictures import fig02_bridges  # noqa: E402
+from paperfigs.comparison import compare, json_ready, pool_seeds  # noqa: E402
+from paperfigs.comparison import markdown as comparison_markdown  # noqa: E402
 from paperfigs.store import Store, StoreError, load_runs  # noqa: E402
 from paperfigs.summary import write_summary  # noqa: E402
 
@@ -60,6 +63,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--theta-bin", type=_positive, default=F.Options.theta_bin_deg, help="θ bin in degrees (default 5)")
     p.add_argument("--bootstrap", type=int, default=F.Options.bootstrap, help="bootstrap resamples for exponents (default 200)")
     p.add_argument("--formats", default="png,pdf", help="image formats, comma separated (default png,pdf)")
+    p.add_argument("--pool-seeds", action="store_true",
+                   help="draw the runs of one preset (or amplitude) that differ only in their seed as one packing; "
+                        "comparison.{md,json} gives the per-seed errors either way")
     p.add_argument("--cycle-series", type=_cycle_series, action="append", default=[],
                    help="RUN_ID=CSV: the generator's per-cycle series to draw under the stored points (repeat)")
     args = p.parse_args(argv)
@@ -71,12 +77,20 @@ def main(argv: list[str] | None = None) -> int:
     try:
         store = Store(args.db, args.analysis)
         runs = load_runs(store, args.runs)
-    except StoreError as e:
+        comparison = compare(runs, store=store)
+    except (StoreError, ValueError) as e:
         print(f"plot_paper: {e}", file=sys.stderr)
         return 2
     for r in runs:
         print(f"plot_paper: run {r.run_id} ({r.kind}): {r.configurations} configurations, {len(r.bridges['size'])} bridges n>=2")
     out = args.out
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "comparison.md").write_text(comparison_markdown(comparison))
+    (out / "comparison.json").write_text(json.dumps(json_ready(comparison), indent=1))
+    if args.pool_seeds:
+        runs = pool_seeds(runs)
+        for r in runs:
+            print(f"plot_paper: packing {r.run_id}: {r.configurations} configurations")
     figs = {
         "fig02_bridges": fig02_bridges(store, out, options),
         "fig03_p_alpha": F.fig03_p_alpha(runs, out, options),

@@ -8,6 +8,7 @@ bridges of one configuration as independent, so its p-value is a lower bound).""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -33,6 +34,34 @@ def group_packings(runs: list[RunData]) -> dict[str, list[RunData]]:
             continue
         groups.setdefault(packing_key(run), []).append(run)
     return dict(sorted(groups.items(), key=lambda kv: -(kv[1][0].amplitude or 0.0)))
+
+
+def pool_seeds(runs: list[RunData]) -> list[RunData]:
+    """One run per packing: the configurations of its seeds side by side (sequential deposits
+    pooled likewise), for figures of a data set made of several seeds."""
+    groups: dict[str, list[RunData]] = {}
+    for run in runs:
+        groups.setdefault("sequential" if run.kind == "sequential" else packing_key(run), []).append(run)
+    pooled = []
+    for key, members in groups.items():
+        if len(members) == 1:
+            pooled.append(members[0])
+            continue
+        offsets = np.cumsum([0] + [m.configurations for m in members[:-1]])
+        width = max(m.size_counts.shape[1] for m in members)
+        counts = np.vstack([np.pad(m.size_counts, ((0, 0), (0, width - m.size_counts.shape[1]))) for m in members])
+        bridges = {name: np.concatenate([m.bridges[name] for m in members]) for name in members[0].bridges}
+        bridges["config"] = np.concatenate([m.bridges["config"] + o for m, o in zip(members, offsets)])
+        cat = lambda name: np.concatenate([getattr(m, name) for m in members])  # noqa: E731
+        pooled.append(dataclasses.replace(
+            members[0], run_id=f"{key} ({len(members)} seeds)",
+            config_id=cat("config_id"), cycle=cat("cycle"), phi=cat("phi"), z_eq1=cat("z_eq1"),
+            z_contacts=cat("z_contacts"), p_alpha=np.vstack([m.p_alpha for m in members]),
+            n_unstabilised=cat("n_unstabilised"), n_stabilised=cat("n_stabilised"),
+            free_surface_z=cat("free_surface_z"), size_counts=counts, bridges=bridges,
+            tetra_config=np.concatenate([m.tetra_config + o for m, o in zip(members, offsets)]),
+            tetra_volume=cat("tetra_volume")))
+    return pooled
 
 
 def _mean(values) -> float:
@@ -243,6 +272,17 @@ def _pool_classes(classes: list[dict]) -> dict:
                         "power_law": fit, "largest": max(c[name]["largest"] for c in classes),
                         "fraction_of_spheres": float(p.sum())}
     return pooled
+
+
+def json_ready(value):
+    """The result with NaN and infinities as null, so that any JSON reader takes it."""
+    if isinstance(value, dict):
+        return {k: json_ready(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [json_ready(v) for v in value]
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
 
 
 def markdown(result: dict) -> str:

@@ -12,7 +12,8 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "figures"))
 
-from paperfigs.comparison import compare, group_packings, ks_two_sample, markdown, welch  # noqa: E402
+from paperfigs.comparison import (compare, group_packings, json_ready, ks_two_sample, markdown,  # noqa: E402
+                                  pool_seeds, welch)
 from paperfigs.store import RunData, Store, load_runs  # noqa: E402
 
 
@@ -111,6 +112,21 @@ class Compare(unittest.TestCase):
         self.assertAlmostEqual(dense["bridges_per_volume"][2]["mean"], 0.0, places=12)
         self.assertAlmostEqual(dense["theta_by_slab"][0]["mean"], 19.0, places=9)
         self.assertIn("Shift phi0.560 → phi0.595", markdown(result))
+
+    def test_pooled_seeds_keep_every_bridge_with_its_configuration(self):
+        runs = self.runs()
+        pooled = {r.run_id: r for r in pool_seeds(runs)}
+        self.assertEqual(sorted(pooled), ["phi0.560 (3 seeds)", "phi0.595 (3 seeds)"])
+        dense = pooled["phi0.595 (3 seeds)"]
+        self.assertEqual(dense.configurations, 12)
+        self.assertEqual(len(dense.bridges["theta"]), 60)
+        # The third seed's bridges point at configurations 8..11 of the pooled run.
+        self.assertEqual(sorted(set(dense.bridges["config"][40:].tolist())), [8, 9, 10, 11])
+        self.assertAlmostEqual(float(np.degrees(dense.bridges["theta"]).mean()), 20.0, places=9)
+
+    def test_json_has_no_nan(self):
+        cleaned = json_ready({"a": float("nan"), "b": [1.0, float("inf")], "c": {"d": 2}})
+        self.assertEqual(cleaned, {"a": None, "b": [1.0, None], "c": {"d": 2}})
 
 
 @unittest.skipUnless(os.environ.get("ARCHES_SMALL_DATA"), "needs the small database (ctest fixture figures_small_db)")
