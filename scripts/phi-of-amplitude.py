@@ -85,7 +85,9 @@ def main():
         table[key] = rows
     if args.json:
         with open(args.json, "w") as f:
-            json.dump({"skip": args.skip, "families": table}, f, indent=1)
+            finite = lambda v: v if not (isinstance(v, float) and math.isnan(v)) else None  # noqa: E731
+            clean = {k: [{name: finite(v) for name, v in row.items()} for row in rows] for k, rows in table.items()}
+            json.dump({"skip": args.skip, "families": clean}, f, indent=1)
     if args.plot:
         import matplotlib
         matplotlib.use("Agg")
