@@ -37,20 +37,20 @@ double seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_cloc
 
 // The paper makes its three packings with three amplitudes and nothing else changed ("the nature
 // of the steady state is dictated by ... the shaking amplitude"), so the presets share one
-// compression and one drop-and-roll path and differ only in A. The shared set is the one of the
-// amplitude scan in docs/shaking.md ("One parameter set, A alone") whose A range spans
-// φ = 0.560 to 0.595 with ⟨Z⟩ inside 4.6 ± 0.1 at both ends: a compression long enough that a
-// small amplitude still compacts (with a short one φ saturates below A ≈ 0.03) and δ = 0.5σ,
-// the smallest path whose ⟨Z⟩ stays at or above 4.5 at the loose end.
-constexpr int kPresetMonteCarloSweeps = 1200;
-constexpr double kPresetPathBudget = 0.5;
+// compression and one drop-and-roll path and differ only in A (docs/shaking.md, "One parameter
+// set, A alone"). The compression must be long enough that a small amplitude still compacts (with
+// a short one φ saturates below A ≈ 0.03). δ trades ⟨Z⟩ against crystallisation: δ = 0.5σ keeps
+// ⟨Z⟩ ≥ 4.5 at the loose end, but its densest packing crystallised within 700 cycles; a shorter
+// path makes more mutual supports, which keep the dense bed amorphous, at ⟨Z⟩ ≈ 4.48 when loose.
+constexpr int kPresetMonteCarloSweeps = 900;
+constexpr double kPresetPathBudget = 0.3;
 
 struct Preset {
   const char* name;
   double amplitude;
 };
 constexpr Preset kPresets[] = {
-    {"phi0.560", 0.16},
+    {"phi0.560", 0.15},
     {"phi0.580", 0.06},
     {"phi0.595", 0.02},
 };
