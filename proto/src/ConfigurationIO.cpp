@@ -78,8 +78,10 @@ DelimitedReader::~DelimitedReader() = default;
 
 bool DelimitedReader::next(google::protobuf::Message& message) {
   google::protobuf::io::CodedInputStream coded(&impl_->stream);
-  std::uint32_t size = 0;
-  if (!coded.ReadVarint32(&size)) {
+  // Read the prefix at its full width: ReadVarint32 keeps only the low 32 bits, so a prefix of
+  // 2^32 + n would pass the size check below as n and frame the bytes that follow wrongly.
+  std::uint64_t size = 0;
+  if (!coded.ReadVarint64(&size)) {
     // Distinguish a clean end of file from a torn length prefix.
     const void* data;
     int n;

@@ -79,6 +79,34 @@ TEST(ConfigurationIO, TruncatedBinaryIsAnError) {
   std::filesystem::remove(path);
 }
 
+// A length prefix of 2^32 + n must be read as what it says, not as n: a 32-bit read would accept
+// the file below as one valid message.
+TEST(ConfigurationIO, LengthPrefixBeyond32BitsIsRefused) {
+  const std::string body = sample(0).SerializeAsString();
+  const std::uint64_t claimed = (std::uint64_t{1} << 32) + body.size();
+  std::string bytes;
+  for (std::uint64_t v = claimed; ; v >>= 7) {
+    if (v < 0x80) {
+      bytes.push_back(static_cast<char>(v));
+      break;
+    }
+    bytes.push_back(static_cast<char>((v & 0x7f) | 0x80));
+  }
+  bytes += body;
+  const auto path = tempPath("wide.pb");
+  {
+    std::ofstream out(path, std::ios::binary);
+    out << bytes;
+  }
+  try {
+    readConfigurations(path);
+    FAIL() << "expected DecodeError";
+  } catch (const DecodeError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("claims " + std::to_string(claimed) + " bytes"));
+  }
+  std::filesystem::remove(path);
+}
+
 TEST(ConfigurationIO, RandomBytesAreRejectedNotCrashed) {
   std::mt19937 rng(7);
   int rejected = 0;
