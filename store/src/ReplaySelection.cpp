@@ -3,6 +3,7 @@
 
 #include <charconv>
 #include <stdexcept>
+#include <unordered_set>
 
 namespace arches::store {
 
@@ -37,29 +38,16 @@ void parseCycleRange(const std::string& text, ReplaySelection& selection) {
     throw std::invalid_argument("cycle range '" + text + "' is empty");
 }
 
-std::uint64_t forEachSelected(Database& db, const ReplaySelection& selection,
-                              const std::function<void(const StoredConfiguration&)>& visit) {
-  std::string sql =
-      "SELECT c.config_id, c.run_id, c.sequence, c.raw FROM configurations c "
-      "WHERE (:run IS NULL OR c.run_id = :run) AND (:cmin IS NULL OR c.cycle >= :cmin) "
-      "AND (:cmax IS NULL OR c.cycle <= :cmax)";
-  if (selection.where) {
-    if (selection.where->find(';') != std::string::npos)
-      throw std::invalid_argument("replay condition '" + *selection.where + "' contains ';'");
-    sql += " AND c.config_id IN (SELECT config_id FROM configuration_stats WHERE (" + *selection.where + "))";
-  }
-  sql += " ORDER BY c.run_id, c.sequence";
-  Statement stmt = db.prepare(sql);
-  if (!stmt.readOnly()) throw std::invalid_argument("replay condition '" + selection.where.value_or("") + "' is not read-only");
-  if (selection.run_id) stmt.bind(stmt.parameterIndex(":run"), *selection.run_id);
-  if (selection.cycle_min) stmt.bind(stmt.parameterIndex(":cmin"), static_cast<std::int64_t>(*selection.cycle_min));
-  if (selection.cycle_max) stmt.bind(stmt.parameterIndex(":cmax"), static_cast<std::int64_t>(*selection.cycle_max));
-  for (std::size_t i = 0; i < selection.params.size(); ++i) {
+namespace {
+
+// Binds :p1, :p2, ... of the user's condition; numbers as numbers so comparisons with REAL and
+// INTEGER columns behave.
+void bindConditionParameters(Statement& stmt, const std::vector<std::string>& params) {
+  for (std::size_t i = 0; i < params.size(); ++i) {
     const std::string name = ":p" + std::to_string(i + 1);
     const int index = stmt.parameterIndex(name);
     if (index == 0) throw std::invalid_argument("replay condition does not use parameter " + name);
-    const std::string& value = selection.params[i];
-    // Numbers are bound as numbers so comparisons with REAL/INTEGER columns behave.
+    const std::string& value = params[i];
     std::int64_t as_int = 0;
     const auto [iend, iec] = std::from_chars(value.data(), value.data() + value.size(), as_int);
     if (iec == std::errc() && iend == value.data() + value.size()) {
@@ -77,10 +65,44 @@ std::uint64_t forEachSelected(Database& db, const ReplaySelection& selection,
     }
     stmt.bind(index, std::string_view(value));
   }
+}
+
+// The configurations the user's condition selects, from a statement of its own: text spliced into
+// the selection's own query could close its parentheses or comment out the rest and so escape the
+// run and cycle filters; alone it can only choose among configurations, which the filters then cut.
+std::unordered_set<std::int64_t> configurationsMatching(Database& db, const ReplaySelection& selection) {
+  const std::string& where = *selection.where;
+  if (where.find(';') != std::string::npos)
+    throw std::invalid_argument("replay condition '" + where + "' contains ';'");
+  Statement stmt = db.prepare("SELECT config_id FROM configuration_stats WHERE (" + where + "\n)");
+  if (!stmt.readOnly()) throw std::invalid_argument("replay condition '" + where + "' is not read-only");
+  bindConditionParameters(stmt, selection.params);
+  std::unordered_set<std::int64_t> ids;
+  while (stmt.step()) ids.insert(stmt.columnInt(0));
+  return ids;
+}
+
+}  // namespace
+
+std::uint64_t forEachSelected(Database& db, const ReplaySelection& selection,
+                              const std::function<void(const StoredConfiguration&)>& visit) {
+  std::optional<std::unordered_set<std::int64_t>> matching;
+  if (selection.where) matching = configurationsMatching(db, selection);
+  else if (!selection.params.empty())
+    throw std::invalid_argument("replay parameters given without a condition that uses them");
+  Statement stmt = db.prepare(
+      "SELECT c.config_id, c.run_id, c.sequence, c.raw FROM configurations c "
+      "WHERE (:run IS NULL OR c.run_id = :run) AND (:cmin IS NULL OR c.cycle >= :cmin) "
+      "AND (:cmax IS NULL OR c.cycle <= :cmax) ORDER BY c.run_id, c.sequence");
+  if (selection.run_id) stmt.bind(stmt.parameterIndex(":run"), *selection.run_id);
+  if (selection.cycle_min) stmt.bind(stmt.parameterIndex(":cmin"), static_cast<std::int64_t>(*selection.cycle_min));
+  if (selection.cycle_max) stmt.bind(stmt.parameterIndex(":cmax"), static_cast<std::int64_t>(*selection.cycle_max));
   std::uint64_t count = 0;
   while (stmt.step()) {
+    const std::int64_t id = stmt.columnInt(0);
+    if (matching && !matching->contains(id)) continue;
     StoredConfiguration c;
-    c.config_id = stmt.columnInt(0);
+    c.config_id = id;
     c.run_id = stmt.columnText(1);
     c.sequence = static_cast<std::uint64_t>(stmt.columnInt(2));
     c.raw = stmt.columnBlob(3);

@@ -61,6 +61,30 @@ TEST_F(ReplaySelectionTest, RefusesWritesExtraStatementsAndUnusedParameters) {
   EXPECT_EQ(n.columnInt(0), 2);
 }
 
+// A condition closing the selection's parentheses, or commenting out what follows it, must not
+// widen the selection beyond the run and cycle filters (issue 16, item 4).
+TEST_F(ReplaySelectionTest, ConditionCannotEscapeTheRunFilter) {
+  for (const std::string escape : {"sequence < 3)) OR ((1=1", "sequence < 3) OR 1=1 --", "1) OR (1",
+                                   "1) UNION SELECT config_id FROM configurations WHERE (1"}) {
+    ReplaySelection sel;
+    sel.run_id = "a";
+    sel.where = escape;
+    std::vector<std::string> got;
+    try {
+      got = select(sel);
+    } catch (const std::exception&) {
+      continue;  // refused as malformed: also safe
+    }
+    for (const auto& id : got) EXPECT_EQ(id[0], 'a') << "condition '" << escape << "' escaped the run filter";
+    EXPECT_LE(got.size(), 5u) << escape;
+  }
+  ReplaySelection commented;
+  commented.run_id = "b";
+  commented.cycle_min = 20;
+  commented.where = "sequence >= 1 -- a trailing comment";
+  EXPECT_EQ(select(commented), (std::vector<std::string>{"b2", "b3", "b4"}));
+}
+
 TEST(CycleRange, ParsesOpenEndsAndRejectsNonsense) {
   ReplaySelection s;
   parseCycleRange("5:", s);
