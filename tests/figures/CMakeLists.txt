@@ -11,13 +11,13 @@ if(TARGET arches-generator AND TARGET arches-analyzer AND TARGET arches-store)
                    ARCHES_ANALYZER=$<TARGET_FILE:arches-analyzer>
                    ARCHES_STORE=$<TARGET_FILE:arches-store>
                    ${CMAKE_CURRENT_SOURCE_DIR}/make_small_database.sh ${PROJECT_SOURCE_DIR} ${small_data})
-  set_tests_properties(figures.small_database PROPERTIES FIXTURES_SETUP figures_small_db TIMEOUT 150)
+  set_tests_properties(figures.small_database PROPERTIES FIXTURES_SETUP figures_small_db TIMEOUT 600)
 
   add_test(NAME figures.plot_paper
            COMMAND ${ARCHES_PYTHON} -m unittest -v test_plot_paper
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(figures.plot_paper PROPERTIES
-                       FIXTURES_REQUIRED figures_small_db TIMEOUT 300
+                       FIXTURES_REQUIRED figures_small_db TIMEOUT 900
                        ENVIRONMENT "ARCHES_SMALL_DATA=${small_data};PYTHONDONTWRITEBYTECODE=1;ARCHES_GENERATOR=$<TARGET_FILE:arches-generator>;ARCHES_ANALYZER=$<TARGET_FILE:arches-analyzer>;ARCHES_STORE=$<TARGET_FILE:arches-store>")
 endif()
 

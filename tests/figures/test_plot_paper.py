@@ -42,7 +42,7 @@ class PlotPaper(unittest.TestCase):
         for p in ("phi0.560", "phi0.580", "phi0.595"):
             series += ["--cycle-series", f"small-{p}={DATA / (p + '.pb.cycles.csv')}"]
         cls.result = subprocess.run([sys.executable, str(TOOL), "--db", str(DB), "--out", str(cls.out),
-                                     "--bootstrap", "50", *series], capture_output=True, text=True, timeout=120)
+                                     "--bootstrap", "50", *series], capture_output=True, text=True, timeout=300)
         cls.db = sqlite3.connect(f"file:{DB}?mode=ro", uri=True)
         # SQLite's own degrees() needs its optional math functions; Python's is always there.
         cls.db.create_function("degrees", 1, math.degrees, deterministic=True)
@@ -284,7 +284,7 @@ class PlotPaper(unittest.TestCase):
                 db.execute("ALTER TABLE bridges DROP COLUMN sharpness_sum")
                 db.execute("DELETE FROM schema_migrations WHERE version = 3")
             r = subprocess.run([sys.executable, str(TOOL), "--db", str(old), "--out", str(tmp / "out"), "--bootstrap", "5",
-                                "--formats", "png"], capture_output=True, text=True, timeout=120)
+                                "--formats", "png"], capture_output=True, text=True, timeout=300)
             self.assertEqual(r.returncode, 0, r.stderr)
             for name in ("fig05_inertia", "fig06_sharpness"):
                 got = {s["run_id"]: s for s in json.loads((tmp / "out" / f"{name}.json").read_text())["series"]}
@@ -396,7 +396,7 @@ class RunsScript(unittest.TestCase):
         before = self._counts()
         env = {k: v for k, v in os.environ.items()}
         done = subprocess.run([str(ROOT / "scripts" / "paper-runs.sh"), "--preset", "small", "--data-dir", str(DATA)],
-                              capture_output=True, text=True, timeout=60, env=env)
+                              capture_output=True, text=True, timeout=300, env=env)
         self.assertEqual(done.returncode, 0, done.stderr)
         self.assertIn("sequential deposit: already done", done.stdout)
         for p in ("phi0.560", "phi0.580", "phi0.595"):
@@ -407,7 +407,7 @@ class RunsScript(unittest.TestCase):
 
     def test_other_parameters_in_the_same_data_directory_are_refused(self):
         done = subprocess.run([str(ROOT / "scripts" / "paper-runs.sh"), "--preset", "small", "--data-dir", str(DATA),
-                               "--configs", "5"], capture_output=True, text=True, timeout=60)
+                               "--configs", "5"], capture_output=True, text=True, timeout=300)
         self.assertEqual(done.returncode, 2)
         self.assertIn("other parameters", done.stderr)
 
@@ -432,12 +432,12 @@ class RunsScript(unittest.TestCase):
             (tmp / "phi0.580.pb").write_bytes(full[:first + (second - first) // 2])
             (tmp / "phi0.580.done").unlink()
             script = [str(ROOT / "scripts" / "paper-runs.sh"), "--preset", "small", "--data-dir", str(tmp)]
-            partial = subprocess.run(script + ["--partial"], capture_output=True, text=True, timeout=120)
+            partial = subprocess.run(script + ["--partial"], capture_output=True, text=True, timeout=300)
             self.assertEqual(partial.returncode, 0, partial.stderr)
             self.assertIn("small-phi0.580-0-1", partial.stdout)
             (tmp / "phi0.580.pb").write_bytes(full)
             (tmp / "phi0.580.done").touch()
-            finished = subprocess.run(script, capture_output=True, text=True, timeout=120)
+            finished = subprocess.run(script, capture_output=True, text=True, timeout=300)
             self.assertEqual(finished.returncode, 0, finished.stderr)
             self.assertIn("small-phi0.580-1-3", finished.stdout)
             self.assertIn("phi0.560: already in the store", finished.stdout)
@@ -458,16 +458,18 @@ class CoreBalancing(unittest.TestCase):
     are byte for byte those of runs that never waited."""
 
     def test_waiting_runs_write_the_same_files(self):
-        base = [str(ROOT / "scripts" / "paper-runs.sh"), "--preset", "small", "--n", "1000", "--equilibrate", "20",
+        # N = 500: enough CPU per run for the balancer to stop two of them, light enough for a busy machine.
+        base = [str(ROOT / "scripts" / "paper-runs.sh"), "--preset", "small", "--n", "500", "--equilibrate", "20",
                 "--configs", "3", "--sample-every", "25", "--parallel", "3", "--balance-every", "1"]
         with tempfile.TemporaryDirectory(prefix="paper-runs-cores-") as tmp:
             tmp = Path(tmp)
+            # The timeouts only catch a hang: a shared machine may be slow.
             free = subprocess.run(base + ["--cores", "3", "--data-dir", str(tmp / "free")],
-                                  capture_output=True, text=True, timeout=120)
+                                  capture_output=True, text=True, timeout=600)
             self.assertEqual(free.returncode, 0, free.stderr)
             self.assertNotIn(" waits (", free.stdout)
             one = subprocess.run(base + ["--cores", "1", "--data-dir", str(tmp / "one")],
-                                 capture_output=True, text=True, timeout=120)
+                                 capture_output=True, text=True, timeout=600)
             self.assertEqual(one.returncode, 0, one.stderr)
             self.assertIn(" waits (", one.stdout)
             for preset in ("phi0.560", "phi0.580", "phi0.595"):
@@ -481,7 +483,7 @@ class CoreBalancing(unittest.TestCase):
             with open(Path(tmp) / ".paper-runs.lock", "w") as held:
                 fcntl.flock(held, fcntl.LOCK_EX | fcntl.LOCK_NB)   # what a running script holds
                 done = subprocess.run([str(ROOT / "scripts" / "paper-runs.sh"), "--preset", "small", "--data-dir", tmp],
-                                      capture_output=True, text=True, timeout=60)
+                                      capture_output=True, text=True, timeout=300)
             self.assertEqual(done.returncode, 2)
             self.assertIn(".paper-runs.lock", done.stderr)
             self.assertIn(f"{os.getpid()} (", done.stderr)   # the holder is named
@@ -489,14 +491,14 @@ class CoreBalancing(unittest.TestCase):
 
     def test_cores_must_be_positive(self):
         done = subprocess.run([str(ROOT / "scripts" / "paper-runs.sh"), "--cores", "0"],
-                              capture_output=True, text=True, timeout=60)
+                              capture_output=True, text=True, timeout=300)
         self.assertEqual(done.returncode, 2)
         self.assertIn("cores", done.stderr)
 
 
 class Cli(unittest.TestCase):
     def run_tool(self, *args):
-        return subprocess.run([sys.executable, str(TOOL), *args], capture_output=True, text=True, timeout=60)
+        return subprocess.run([sys.executable, str(TOOL), *args], capture_output=True, text=True, timeout=300)
 
     def test_missing_database_is_named(self):
         with tempfile.TemporaryDirectory() as tmp:
