@@ -114,11 +114,22 @@ def _small_range(fig: dict) -> list[float]:
     return [2, 5]
 
 
+# Size bands of the wrapping-bridge row: the per-size counts are in fig05_inertia.json, and a
+# table cell with one entry per size is unreadable for a data set with bridges of a few hundred.
+WRAPPING_BANDS = ((2, 5), (6, 10), (11, 20), (21, 50), (51, None))
+
+
 def _wrapping(w: dict | None) -> str:
     if w is None:
         return "–"
-    sizes = ", ".join(f"{int(n)}: {c}" for n, c in zip(w["x"], w["count"]))
-    return f"{w['total']} ({sizes})" if w["total"] else "0"
+    if not w["total"]:
+        return "0"
+    parts = []
+    for lo, hi in WRAPPING_BANDS:
+        count = sum(c for n, c in zip(w["x"], w["count"]) if n >= lo and (hi is None or n <= hi))
+        if count:
+            parts.append(f"n {lo}–{hi}: {count}" if hi else f"n > {lo - 1}: {count}")
+    return f"{w['total']} ({', '.join(parts)})"
 
 
 def write_summary(runs: list[RunData], figures: dict[str, dict], out: Path) -> dict:
@@ -178,7 +189,7 @@ def write_summary(runs: list[RunData], figures: dict[str, dict], out: Path) -> d
         lo, hi = _small_range(f5)
         row(f"{formula}: M(2) / M(3) / M(3)/M(2) / slope n {lo:g}–{hi:g}", [_small_n(f5, s["run_id"], form)
                                                                              for s in summaries])
-    row("wrapping bridges n ≥ 2 (all configurations; sizes)",
+    row("wrapping bridges n ≥ 2 (all configurations; by size, per size in fig05_inertia.json)",
         [_wrapping(s["wrapping_bridges"]) for s in summaries])
     row("θ peak (deg, KDE mode)", [_series_value(figures["fig07_theta"], s["run_id"], "peak_theta_deg", 1) for s in summaries])
     row("mean θ (deg)", [_fmt({"mean": s["theta_deg"]["mean_theta_deg"], "std": s["theta_deg"]["mean_theta_std_deg"],
