@@ -183,9 +183,8 @@ def exponential_fit(n: np.ndarray, y: np.ndarray, lo: float, hi: float) -> dict 
 
 
 def bridge_classes(store: Store, run: RunData) -> dict:
-    """Linear and complex bridges of one run: their share of bridges and of spheres in bridges,
-    their size distributions p(n) = n N(n) / N, an exponential fit to the linear and a power law to
-    the complex ones (the same fits applied to both classes, so either description can fail)."""
+    """Linear and complex bridges of one run: their share of bridges and of spheres in bridges, and
+    their size distributions p(n) = n N(n) / N (fitted per packing by _pool_classes)."""
     rows = store.db.execute(BRIDGE_CLASS_SQL, {"run": run.run_id}).fetchall()
     size = np.array([r["size"] for r in rows], dtype=int)
     pairs = np.array([-1 if r["mutual_pairs"] is None else r["mutual_pairs"] for r in rows], dtype=int)
@@ -205,12 +204,7 @@ def bridge_classes(store: Store, run: RunData) -> dict:
     for name, mask in (("linear", linear), ("complex", ~linear)):
         counts = np.bincount(size[mask], minlength=n_max + 1).astype(float)
         p = sizes * counts / stabilised
-        out[name] = {"p_n": p.tolist(),
-                     "exponential": exponential_fit(sizes, p, *LINEAR_EXPONENTIAL_FIT),
-                     "power_law": power_law_fit(sizes, p, *COMPLEX_POWER_FIT),
-                     "largest": int(size[mask].max()) if mask.any() else 0}
-        if out[name]["power_law"]:
-            out[name]["power_law"].pop("x_used", None)
+        out[name] = {"p_n": p.tolist(), "largest": int(size[mask].max()) if mask.any() else 0}
     return out
 
 
@@ -255,7 +249,8 @@ def compare(runs: list[RunData], slab: float = 10.0, store: Store | None = None)
 
 
 def _pool_classes(classes: list[dict]) -> dict:
-    """The class statistics of one packing: shares over seeds, fits to the seed-averaged p(n)."""
+    """The class statistics of one packing: shares over seeds, and an exponential and a power-law fit
+    to each class's seed-averaged p(n) (both fits to both classes, so either description can fail)."""
     pooled = {}
     for share in ("f", "B", "L", "linear_share_of_bridges", "linear_share_of_spheres"):
         pooled[share] = dict(zip(("mean", "se"), seed_mean([c[share] for c in classes])[:2]))

@@ -39,9 +39,9 @@ double seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_cloc
 // of the steady state is dictated by ... the shaking amplitude"), so the presets share one
 // compression and one drop-and-roll path and differ only in A (docs/shaking.md, "One parameter
 // set, A alone"). The compression must be long enough that a small amplitude still compacts (with
-// a short one φ saturates below A ≈ 0.03). δ trades ⟨Z⟩ against crystallisation: δ = 0.5σ keeps
-// ⟨Z⟩ ≥ 4.5 at the loose end, but its densest packing crystallised within 700 cycles; a shorter
-// path makes more mutual supports, which keep the dense bed amorphous, at ⟨Z⟩ ≈ 4.48 when loose.
+// a short one φ saturates at small A). δ trades ⟨Z⟩ against crystallisation: a longer path keeps
+// ⟨Z⟩ higher at the loose end but lets the densest bed crystallise; a shorter one makes more
+// mutual supports, which keep the dense bed amorphous, at a ⟨Z⟩ just under 4.5 when loose.
 constexpr int kPresetMonteCarloSweeps = 900;
 constexpr double kPresetPathBudget = 0.3;
 

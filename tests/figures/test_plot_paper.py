@@ -148,17 +148,21 @@ class PlotPaper(unittest.TestCase):
                     "WHERE c.run_id = ? ORDER BY c.config_id", (run,))]
                 self.assertEqual([c[n] if n < len(c) else 0 for c in counts], [k for _, k in rows])
 
+    def assert_per_configuration_means(self, drawn, run, column, n):
+        """A drawn point at size n is the mean over configurations of the per-configuration mean of
+        `column`, its error bar their standard deviation, straight from SQL."""
+        rows = self.db.execute(
+            f"SELECT AVG(b.{column}) FROM bridges b JOIN configurations c ON c.config_id = b.config_id "
+            "WHERE c.run_id = ? AND b.size = ? AND b.axis_defined = 1 AND b.wraps = 0 GROUP BY b.config_id", (run, n)).fetchall()
+        mean, std = _sql_mean_std([r[0] for r in rows])
+        i = drawn["x"].index(n)
+        self.assertClose(drawn["y"][i], mean, f"{run} {column}({n})")
+        self.assertClose(drawn["yerr"][i], std, f"{run} {column}({n}) sd")
+
     def test_inertia_and_sharpness_equal_per_configuration_means(self):
         for run in self.shaken:
             for name, column, n in (("fig05_inertia", "inertia", 3), ("fig06_sharpness", "sharpness", 2)):
-                s = self.series(name, run)
-                rows = self.db.execute(
-                    f"SELECT AVG(b.{column}) FROM bridges b JOIN configurations c ON c.config_id = b.config_id "
-                    "WHERE c.run_id = ? AND b.size = ? AND b.axis_defined = 1 AND b.wraps = 0 GROUP BY b.config_id", (run, n)).fetchall()
-                mean, std = _sql_mean_std([r[0] for r in rows])
-                i = s["x"].index(n)
-                self.assertClose(s["y"][i], mean, f"{run} {column}({n})")
-                self.assertClose(s["yerr"][i], std, f"{run} {column}({n}) sd")
+                self.assert_per_configuration_means(self.series(name, run), run, column, n)
 
     # --- both forms of M and of the sharpness ------------------------------------------------------
     def test_stored_sum_forms_are_size_times_inertia_and_sharpness_over_root_size(self):
@@ -203,14 +207,7 @@ class PlotPaper(unittest.TestCase):
     def test_sum_forms_equal_per_configuration_means_of_the_stored_columns(self):
         for run in self.shaken:
             for name, column, n in (("fig05_inertia", "inertia_sum", 3), ("fig06_sharpness", "sharpness_sum", 2)):
-                f = self.series(name, run)["forms"]["sum"]
-                rows = self.db.execute(
-                    f"SELECT AVG(b.{column}) FROM bridges b JOIN configurations c ON c.config_id = b.config_id "
-                    "WHERE c.run_id = ? AND b.size = ? AND b.axis_defined = 1 AND b.wraps = 0 GROUP BY b.config_id", (run, n)).fetchall()
-                mean, std = _sql_mean_std([r[0] for r in rows])
-                i = f["x"].index(n)
-                self.assertClose(f["y"][i], mean, f"{run} {column}({n})")
-                self.assertClose(f["yerr"][i], std, f"{run} {column}({n}) sd")
+                self.assert_per_configuration_means(self.series(name, run)["forms"]["sum"], run, column, n)
 
     def test_wrapping_bridges_are_counted_per_size_and_enter_only_the_with_wraps_fits(self):
         seen_effect = False

@@ -62,7 +62,7 @@ TEST_F(ReplaySelectionTest, RefusesWritesExtraStatementsAndUnusedParameters) {
 }
 
 // A condition closing the selection's parentheses, or commenting out what follows it, must not
-// widen the selection beyond the run and cycle filters (issue 16, item 4).
+// widen the selection beyond the run and cycle filters.
 TEST_F(ReplaySelectionTest, ConditionCannotEscapeTheRunFilter) {
   for (const std::string escape : {"sequence < 3)) OR ((1=1", "sequence < 3) OR 1=1 --", "1) OR (1",
                                    "1) UNION SELECT config_id FROM configurations WHERE (1"}) {
