@@ -10,6 +10,11 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
   target_link_libraries(arches-generator PRIVATE arches_generator CLI11::CLI11 spdlog::spdlog arches_warnings)
 endif()
 
+# Adversarial drop-and-roll constructions, shared by the stress campaign and the tests.
+add_library(arches_generator_stress STATIC stress/AdversarialScenes.cpp)
+target_include_directories(arches_generator_stress PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/stress)
+target_link_libraries(arches_generator_stress PUBLIC arches_generator PRIVATE arches_warnings)
+
 # Validation tool for generator output (scripts/validate-sequential.sh drives it).
 add_executable(arches-deposit-check tools/deposit_check.cpp)
 target_link_libraries(arches-deposit-check PRIVATE arches_generator CLI11::CLI11 spdlog::spdlog arches_warnings)

@@ -2,6 +2,7 @@
 #include "arches/generator/DropAndRoll.h"
 
 #include <algorithm>
+#include <optional>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -169,7 +170,7 @@ DropAndRoll::Segment DropAndRoll::fall(int self, const Vec3& p, std::span<const 
   auto touching = [&](int id) {
     return std::any_of(contacts.begin(), contacts.end(), [&](const Contact& c) { return c.id == id; });
   };
-  Segment seg{p, 0.0, kNoHit, Vec3::Zero()};
+  Segment seg{p, 0.0, kNoHit, Vec3::Zero(), false};
   double best = p.z() - sigma_ / 2;  // the floor
   int best_id = kFloor;
   Vec3 best_q = Vec3(p.x(), p.y(), 0.0);
@@ -205,6 +206,40 @@ DropAndRoll::Segment DropAndRoll::fall(int self, const Vec3& p, std::span<const 
   return seg;
 }
 
+namespace {
+
+// Newton on the path's angle for the event where the mover meets q at σ (or, for the floor, its
+// centre reaches σ/2): the closed-form root is accurate to about the rounding of its
+// coefficients over the crossing's slope, and two or three steps take the distance to σ within
+// round-off. A step that does not reduce the residual is not taken (a grazing crossing, where
+// the slope vanishes and the closed form is already the better root).
+double refineEntry(const CirclePath& path, int id, const Vec3& q, double phi, double sigma) {
+  auto residual = [&](double angle, double& slope) {
+    const Vec3 x = path.point(angle);
+    const Vec3 t = path.radius * (-std::sin(angle) * path.e1 + std::cos(angle) * path.e2);
+    if (id == kFloor) {
+      slope = t.z();
+      return x.z() - sigma / 2;
+    }
+    const Vec3 d = x - q;
+    const double r = d.norm();
+    slope = d.dot(t) / r;
+    return r - sigma;
+  };
+  double slope = 0;
+  double g = residual(phi, slope);
+  for (int iteration = 0; iteration < 4 && g != 0 && slope != 0; ++iteration) {
+    const double next = std::max(0.0, phi - g / slope);
+    double next_slope = 0;
+    const double next_g = residual(next, next_slope);
+    if (!(std::abs(next_g) < std::abs(g))) break;
+    phi = next, g = next_g, slope = next_slope;
+  }
+  return phi;
+}
+
+}  // namespace
+
 DropAndRoll::Segment DropAndRoll::roll(int self, const Vec3& p, std::span<const Contact> contacts,
                                        std::span<const int> rolling_on, const SupportForces& forces, double budget,
                                        int& degenerate) {
@@ -215,28 +250,68 @@ DropAndRoll::Segment DropAndRoll::roll(int self, const Vec3& p, std::span<const 
     }
     return true;
   };
-  CirclePath path;
+  // A path may not start into a contact it does not roll on: the event search cannot see an
+  // entry at zero path length, so the sphere would pass through that neighbour. Entering at a
+  // rate below this (per unit path) is undone by the path's curvature within a penetration of
+  // order rate² σ, far below round-off.
+  constexpr double kEnteringRate = 1e-8;
+  auto enters_none = [&](const Vec3& direction, std::span<const int> set) {
+    for (std::size_t k = 0; k < contacts.size(); ++k) {
+      if (std::find(set.begin(), set.end(), static_cast<int>(k)) != set.end()) continue;
+      if (contacts[k].normal.dot(direction) < -kEnteringRate) return false;
+    }
+    return true;
+  };
+  std::optional<CirclePath> chosen_path;
+  std::array<int, 2> chosen{-1, -1};
+  auto accept = [&](std::span<const int> set, const CirclePath& candidate) {
+    chosen_path = candidate;
+    chosen = {set[0], set.size() > 1 ? set[1] : -1};
+  };
   const Contact& a = contacts[static_cast<std::size_t>(rolling_on[0])];
+  // The direction along a two-sphere circle only needs choosing exactly at its top.
+  double sign = 1.0;
   if (rolling_on.size() == 1) {
     // On top of a (no downhill direction): a random horizontal nudge that leaves the other contacts.
     Vec3 nudge = randomHorizontal();
     for (int attempt = 0; attempt < 64 && !other_normals_ok(nudge); ++attempt) nudge = randomHorizontal();
-    path = rollOnOne(p, a.position, (p - a.position).norm(), nudge, tolerance_);
+    const CirclePath single = rollOnOne(p, a.position, (p - a.position).norm(), nudge, tolerance_);
+    if (enters_none(single.e2, rolling_on)) accept(rolling_on, single);
   } else {
     const Contact& b = contacts[static_cast<std::size_t>(rolling_on[1])];
-    // The direction along the circle only needs choosing exactly at its top (no downhill side).
-    const double sign = nudges_.uniform() < 0.5 ? 1.0 : -1.0;
+    sign = nudges_.uniform() < 0.5 ? 1.0 : -1.0;
     auto circle = rollOnTwo(p, a.position, b.position, sigma_, sign);
     if (circle && circle->e2.z() == 0 && !other_normals_ok(circle->e2)) circle = rollOnTwo(p, a.position, b.position, sigma_, -sign);
-    if (!circle) {
-      // Degenerate pair (vertical axis or touching at 2σ): roll on the stronger support alone.
-      const int stronger = forces.force[static_cast<std::size_t>(rolling_on[0])] >= forces.force[static_cast<std::size_t>(rolling_on[1])]
-                               ? rolling_on[0] : rolling_on[1];
-      ++degenerate;
-      return roll(self, p, contacts, std::span<const int>(&stronger, 1), forces, budget, degenerate);
-    }
-    path = *circle;
+    if (circle && enters_none(circle->e2, rolling_on)) accept(rolling_on, *circle);
   }
+  if (!chosen_path) {
+    // The balance's rolling set gives no path (a pair 2σ apart or on a vertical axis) or one that
+    // starts into another contact (near a sphere's top, where the descent direction vanishes and
+    // a nudge picks it). Roll on one sphere of the set alone, else on one of them and another
+    // contact, the stronger first, whichever path enters no contact it does not roll on.
+    ++degenerate;
+    std::array<int, 2> set{rolling_on[0], rolling_on.size() > 1 ? rolling_on[1] : -1};
+    if (set[1] >= 0 && forces.force[static_cast<std::size_t>(set[1])] > forces.force[static_cast<std::size_t>(set[0])]) std::swap(set[0], set[1]);
+    const std::size_t members = set[1] >= 0 ? 2 : 1;
+    for (std::size_t i = 0; i < members && members == 2 && !chosen_path; ++i) {
+      const Vec3& q = contacts[static_cast<std::size_t>(set[i])].position;
+      const CirclePath single = rollOnOne(p, q, (p - q).norm(), randomHorizontal(), tolerance_);
+      if (enters_none(single.e2, std::span<const int>(&set[i], 1))) accept(std::span<const int>(&set[i], 1), single);
+    }
+    for (std::size_t i = 0; i < members && !chosen_path; ++i)
+      for (std::size_t c = 0; c < contacts.size() && !chosen_path; ++c) {
+        const int other = static_cast<int>(c);
+        if (other == set[0] || other == set[1] || contacts[c].id == kFloor) continue;
+        const std::array<int, 2> two{set[i], other};
+        const auto circle = rollOnTwo(p, contacts[static_cast<std::size_t>(set[i])].position, contacts[c].position, sigma_, sign);
+        if (circle && enters_none(circle->e2, two)) accept(two, *circle);
+      }
+    // Every way out runs into a contact: the weight rests on the set alone (its forces balance
+    // it to round-off), an equilibrium with no descent. The sphere stays where it is.
+    if (!chosen_path) return Segment{p, 0.0, kNoHit, Vec3::Zero(), true};
+  }
+  rolling_on = std::span<const int>(chosen.data(), chosen[1] < 0 ? 1 : 2);
+  const CirclePath path = *chosen_path;
   auto touching = [&](int id) {
     return std::any_of(contacts.begin(), contacts.end(), [&](const Contact& c) { return c.id == id; });
   };
@@ -299,23 +374,12 @@ DropAndRoll::Segment DropAndRoll::roll(int self, const Vec3& p, std::span<const 
   });
   if (path.centre.z() - path.radius - sigma_ / 2 <= tolerance_) consider(kFloor, Vec3::Zero());
 
-  Segment seg{path.point(best), path.radius * best, best_id, best_q};
-  // The snap removes rounding only: the spheres rolled on stay at the distances the path kept,
-  // a new contact comes to exactly σ.
-  std::array<Contact, 3> constraints;
-  std::array<double, 3> distance{};
-  std::size_t m = 0;
-  for (int k : rolling_on) {
-    constraints[m] = contacts[static_cast<std::size_t>(k)];
-    distance[m++] = (p - contacts[static_cast<std::size_t>(k)].position).norm();
-  }
-  if (best_id != kNoHit) {
-    constraints[m] = {best_id, best_q, Vec3::UnitZ()};
-    distance[m++] = sigma_;
-    seg.end = snap(seg.end, std::span<const Contact>(constraints.data(), m), std::span<const double>(distance.data(), m));
-  } else if (rolling_on.size() == 2) {
-    seg.end = snap(seg.end, std::span<const Contact>(constraints.data(), m), std::span<const double>(distance.data(), m));
-  }
+  // The end point stays on the path, so the spheres rolled on keep the distances the path
+  // keeps (to round-off, whatever the circle's radius); a new contact's angle is refined on the
+  // path, not by moving off it onto all constraints at once, which is ill-conditioned on small
+  // circles (normals of a pair 2σ apart are nearly opposite).
+  const double phi = best_id == kNoHit ? best : refineEntry(path, best_id, best_q, best, sigma_);
+  Segment seg{path.point(phi), path.radius * phi, best_id, best_q, false};
   return seg;
 }
 
@@ -362,6 +426,10 @@ TurnResult DropAndRoll::move(int id, double budget) {
       ++result.degenerate;
     }
     const Segment seg = rolling_on.empty() ? fall(id, p, contacts, remaining) : roll(id, p, contacts, rolling_on, forces, remaining, result.degenerate);
+    if (seg.jammed) {
+      result.status = TurnStatus::Jammed;
+      break;
+    }
     p = packing_.wrap(seg.end);
     result.path_length += seg.length;
     remaining -= seg.length;

@@ -45,6 +45,8 @@ enum class TurnStatus {
   Stable,           // at rest on three supports (or the floor)
   BudgetExhausted,  // path budget spent while still moving
   SegmentLimit,     // max_segments reached (reported as unstable)
+  Jammed,           // held by two supports whose forces balance the weight, with no way down
+                    // that enters no other contact (reported as unstable; rare, see docs/numerics.md)
 };
 
 using SupportIds = std::array<int, 3>;  // sphere ids, or {kFloor ×3}, or {kUnstable ×3}
@@ -82,6 +84,7 @@ class DropAndRoll {
     double length;
     int hit_id;       // sphere entering contact, kFloor, or kNoHit
     Vec3 hit_position;
+    bool jammed;      // no admissible path: the turn ends where it is
   };
   static constexpr int kNoHit = -100;
 
