@@ -30,6 +30,7 @@ struct Row {
   double seconds = 0;
   std::string note;
   stress::Scene worst;  // adversarial families: the instance with the deepest overlap
+  stress::Scene stuck;  // and the first that hit the segment cap, if any
 };
 
 std::string sci(double v) {
@@ -39,9 +40,8 @@ std::string sci(double v) {
 }
 
 // The scene as C++ initialisers, for turning a failure into a regression test.
-void dump(const Row& r) {
-  const stress::Scene& s = r.worst;
-  std::printf("// %s: box %.17g × %.17g, budget %.17g, parameter %.17g\n", r.name.c_str(), s.box.lx, s.box.ly, s.budget, s.parameter);
+void dump(const std::string& what, const stress::Scene& s) {
+  std::printf("// %s: box %.17g × %.17g, budget %.17g, parameter %.17g\n", what.c_str(), s.box.lx, s.box.ly, s.budget, s.parameter);
   std::printf("mover {%.17g, %.17g, %.17g}\nfrozen {\n", s.mover.x(), s.mover.y(), s.mover.z());
   for (const Vec3& q : s.frozen) std::printf("    {%.17g, %.17g, %.17g},\n", q.x(), q.y(), q.z());
   std::printf("}\n");
@@ -109,7 +109,7 @@ Row stressFamily(stress::Family family, std::size_t scenes, double tolerance, st
     const stress::Scene scene = stress::makeScene(family, rng, tolerance);
     const stress::SceneOutcome out = stress::runScene(scene, options, k + 1);
     ++row.turns;
-    if (out.turn.status == TurnStatus::SegmentLimit) ++row.non_terminating;
+    if (out.turn.status == TurnStatus::SegmentLimit && row.non_terminating++ == 0) row.stuck = scene;
     if (out.turn.status == TurnStatus::Jammed) ++row.jammed;
     row.turn.add(out.clearance);
     // The overlap is the error that can only come from the engine; gaps up to the tolerance are
@@ -166,7 +166,8 @@ int main(int argc, char** argv) {
   print(rows);
   if (dump_worst)
     for (const Row& r : rows)
-      if (!r.worst.frozen.empty()) dump(r);
+      for (const auto& [what, scene] : {std::pair{r.name + ", deepest overlap", &r.worst}, std::pair{r.name + ", first non-terminating", &r.stuck}})
+        if (!scene->frozen.empty()) dump(what, *scene);
   bool ok = true;
   for (const Row& r : rows) ok = ok && withinTarget(r, target);
   std::printf("\n%s\n", ok ? "every audit within the target" : "TARGET MISSED");

@@ -208,6 +208,18 @@ DropAndRoll::Segment DropAndRoll::fall(int self, const Vec3& p, std::span<const 
 
 namespace {
 
+// Depth below σ that a grazing touch may reach by rounding alone (a few ulps of σ).
+constexpr double kRoundOffDepth = 1e-14;
+
+// The smallest distance between q and any point of the path's full circle.
+double circleClosestApproach(const CirclePath& path, const Vec3& q) {
+  const Vec3 w = path.centre - q;
+  const double u = w.dot(path.e1), v = w.dot(path.e2);
+  const double in_plane = std::hypot(u, v);
+  const double out_of_plane = std::sqrt(std::max(0.0, w.squaredNorm() - in_plane * in_plane));
+  return std::hypot(out_of_plane, in_plane - path.radius);
+}
+
 // Newton on the path's angle for the event where the mover meets q at σ (or, for the floor, its
 // centre reaches σ/2): the closed-form root is accurate to about the rounding of its
 // coefficients over the crossing's slope, and two or three steps take the distance to σ within
@@ -251,14 +263,21 @@ DropAndRoll::Segment DropAndRoll::roll(int self, const Vec3& p, std::span<const 
     return true;
   };
   // A path may not start into a contact it does not roll on: the event search cannot see an
-  // entry at zero path length, so the sphere would pass through that neighbour. Entering at a
-  // rate below this (per unit path) is undone by the path's curvature within a penetration of
-  // order rate² σ, far below round-off.
+  // entry at zero path length, so the sphere would pass through that neighbour. It enters at
+  // first order (rate n·e₂ below −kEnteringRate per unit path; slower entries are undone by the
+  // curvature within a penetration of order rate² σ, far below round-off), or, when the rate
+  // is no larger than that, at second order (the distance's curvature along the path negative).
   constexpr double kEnteringRate = 1e-8;
-  auto enters_none = [&](const Vec3& direction, std::span<const int> set) {
+  auto enters_none = [&](const CirclePath& path, std::span<const int> set) {
     for (std::size_t k = 0; k < contacts.size(); ++k) {
       if (std::find(set.begin(), set.end(), static_cast<int>(k)) != set.end()) continue;
-      if (contacts[k].normal.dot(direction) < -kEnteringRate) return false;
+      const Vec3& n = contacts[k].normal;
+      const double rate = n.dot(path.e2);
+      if (rate < -kEnteringRate) return false;
+      if (rate >= kEnteringRate) continue;
+      // d²/dφ² of |p − q|² at φ = 0 is 2ρ(ρ − (p − q)·e₁); of the height, −ρ e₁z.
+      const double curvature = contacts[k].id == kFloor ? -path.e1.z() : path.radius - (p - contacts[k].position).dot(path.e1);
+      if (curvature < 0) return false;
     }
     return true;
   };
@@ -276,13 +295,13 @@ DropAndRoll::Segment DropAndRoll::roll(int self, const Vec3& p, std::span<const 
     Vec3 nudge = randomHorizontal();
     for (int attempt = 0; attempt < 64 && !other_normals_ok(nudge); ++attempt) nudge = randomHorizontal();
     const CirclePath single = rollOnOne(p, a.position, (p - a.position).norm(), nudge, tolerance_);
-    if (enters_none(single.e2, rolling_on)) accept(rolling_on, single);
+    if (enters_none(single, rolling_on)) accept(rolling_on, single);
   } else {
     const Contact& b = contacts[static_cast<std::size_t>(rolling_on[1])];
     sign = nudges_.uniform() < 0.5 ? 1.0 : -1.0;
     auto circle = rollOnTwo(p, a.position, b.position, sigma_, sign);
     if (circle && circle->e2.z() == 0 && !other_normals_ok(circle->e2)) circle = rollOnTwo(p, a.position, b.position, sigma_, -sign);
-    if (circle && enters_none(circle->e2, rolling_on)) accept(rolling_on, *circle);
+    if (circle && enters_none(*circle, rolling_on)) accept(rolling_on, *circle);
   }
   if (!chosen_path) {
     // The balance's rolling set gives no path (a pair 2σ apart or on a vertical axis) or one that
@@ -296,7 +315,7 @@ DropAndRoll::Segment DropAndRoll::roll(int self, const Vec3& p, std::span<const 
     for (std::size_t i = 0; i < members && members == 2 && !chosen_path; ++i) {
       const Vec3& q = contacts[static_cast<std::size_t>(set[i])].position;
       const CirclePath single = rollOnOne(p, q, (p - q).norm(), randomHorizontal(), tolerance_);
-      if (enters_none(single.e2, std::span<const int>(&set[i], 1))) accept(std::span<const int>(&set[i], 1), single);
+      if (enters_none(single, std::span<const int>(&set[i], 1))) accept(std::span<const int>(&set[i], 1), single);
     }
     for (std::size_t i = 0; i < members && !chosen_path; ++i)
       for (std::size_t c = 0; c < contacts.size() && !chosen_path; ++c) {
@@ -304,7 +323,7 @@ DropAndRoll::Segment DropAndRoll::roll(int self, const Vec3& p, std::span<const 
         if (other == set[0] || other == set[1] || contacts[c].id == kFloor) continue;
         const std::array<int, 2> two{set[i], other};
         const auto circle = rollOnTwo(p, contacts[static_cast<std::size_t>(set[i])].position, contacts[c].position, sigma_, sign);
-        if (circle && enters_none(circle->e2, two)) accept(two, *circle);
+        if (circle && enters_none(*circle, two)) accept(two, *circle);
       }
     // Every way out runs into a contact: the weight rests on the set alone (its forces balance
     // it to round-off), an equilibrium with no descent. The sphere stays where it is.
@@ -327,6 +346,14 @@ DropAndRoll::Segment DropAndRoll::roll(int self, const Vec3& p, std::span<const 
     const double phi = id == kFloor ? circleHeightEntry(path, sigma_ / 2) : circleEntry(path, q, sigma_);
     if (phi == kNoEvent) return;
     if (phi <= grazing && touching(id)) return;
+    // A touching sphere whose distance along the whole circle never drops below σ by more than
+    // round-off is grazed, not met: its crossings are the rounding of a double root at the
+    // start, and stopping there would end the segment at zero length again and again.
+    if (touching(id)) {
+      const double deepest = id == kFloor ? path.centre.z() - path.radius * std::hypot(path.e1.z(), path.e2.z()) - sigma_ / 2
+                                          : circleClosestApproach(path, q) - sigma_;
+      if (deepest >= -kRoundOffDepth * sigma_) return;
+    }
     if (phi < best || (phi == best && best_id != kNoHit && id < best_id)) best = phi, best_id = id, best_q = q;
   };
   const double reach = path.radius + sigma_ + tolerance_;

@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
   CLI::App app{"arches-cycle-check: replay one shaking cycle from a checkpoint, checking every turn for overlaps"};
   std::string checkpoint, preset;
   ShakingParameters p;
-  double tolerance = 1e-9;
+  double tolerance = arches::generator::kDefaultContactTolerance;
   int cycles_to_run = 1;
   app.add_option("--checkpoint", checkpoint, "checkpoint written by arches-generator shake")->required()->check(CLI::ExistingFile);
   app.add_option("--preset", preset, "the run's preset")->check(CLI::IsMember(presetNames()));

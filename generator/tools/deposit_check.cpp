@@ -14,6 +14,7 @@
 #include <spdlog/spdlog.h>
 
 #include "arches/generator/DepositChecks.h"
+#include "arches/generator/DropAndRoll.h"
 #include "arches/schema/ConfigurationIO.h"
 #include "arches/schema/ConfigurationValidator.h"
 
@@ -30,14 +31,29 @@ struct Summary {
 
 }  // namespace
 
+// The contact tolerance recorded in the configuration's generation parameters.
+double madeWith(const arches::v1::Configuration& c) {
+  const auto& params = c.generation().parameters();
+  const auto it = params.find("contact_tolerance");
+  if (it == params.end()) return arches::generator::kDefaultContactTolerance;
+  try {
+    const double t = std::stod(it->second);
+    if (t > 0 && t < 1e-3) return t;
+  } catch (const std::exception&) {
+  }
+  return arches::generator::kDefaultContactTolerance;
+}
+
 int main(int argc, char** argv) {
   CLI::App app{"arches-deposit-check: invariants and structure of generator output"};
   std::vector<std::string> files;
-  double tolerance = 1e-9, margin_bottom = 6, margin_top = 6, dz = 1, bandwidth = 0.003;
+  double tolerance = 0, margin_bottom = 6, margin_top = 6, dz = 1, bandwidth = 0.003;
   double max_unstable_fraction = 0.01;
   bool profile = false, histogram = false;
   app.add_option("files", files, "length-delimited Configuration files")->required()->check(CLI::ExistingFile);
-  app.add_option("--tolerance", tolerance, "overlap/contact tolerance as a fraction of σ")->capture_default_str();
+  app.add_option("--tolerance", tolerance,
+                 "overlap/contact tolerance as a fraction of σ (default: the contact tolerance the file was made with, "
+                 "else the generator's default)");
   app.add_option("--bottom", margin_bottom, "bulk slab starts this far above the floor (σ)")->capture_default_str();
   app.add_option("--top", margin_top, "bulk slab ends this far below the top sphere centre (σ)")->capture_default_str();
   app.add_option("--dz", dz, "slab thickness of the φ(z) profile (σ)")->capture_default_str();
@@ -62,7 +78,7 @@ int main(int argc, char** argv) {
     for (const auto& file : files) {
       for (const auto& c : arches::schema::readConfigurations(file)) {
         arches::schema::validate(c);
-        const auto inv = arches::generator::checkInvariants(c, tolerance);
+        const auto inv = arches::generator::checkInvariants(c, tolerance > 0 ? tolerance : madeWith(c));
         const auto ms = arches::generator::mutualSupport(c);
         const double top = arches::generator::topHeight(c);
         const double s = c.diameter();

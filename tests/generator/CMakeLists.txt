@@ -3,6 +3,9 @@ arches_add_test(generator_tests
           SequentialDeposit_TEST.cpp ConfigurationBuilder_TEST.cpp DropAndRollRegression_TEST.cpp
   LIBS arches_generator)
 
+# The adversarial constructions of the stress campaign (docs/numerics.md).
+arches_add_test(adversarial_turn_tests SOURCES AdversarialTurns_TEST.cpp LIBS arches_generator_stress)
+
 # Shaking cycles (issue 6): kept in its own executable so its suite runs and times separately.
 arches_add_test(shaking_tests SOURCES Shaking_TEST.cpp LIBS arches_generator)
 

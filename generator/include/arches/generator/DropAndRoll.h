@@ -22,9 +22,15 @@
 
 namespace arches::generator {
 
+// Two spheres touch if their gap is at most this fraction of σ (also the floor): the one contact
+// tolerance of the generator, its output and its checkers. Contacts are made at exactly σ and
+// kept at the distance they were made, so it only has to cover round-off, with room: coordinates
+// below ~50σ carry rounding of ≤ 1e-14σ, and ⟨Z⟩ and the bridge statistics are the same from
+// 1e-12 to 1e-8 (docs/numerics.md).
+inline constexpr double kDefaultContactTolerance = 1e-12;
+
 struct DropAndRollOptions {
-  // Two spheres touch if their gap is at most this fraction of σ (also the floor).
-  double contact_tolerance = 1e-9;
+  double contact_tolerance = kDefaultContactTolerance;
   // Analytic segments allowed in one turn before the sphere is declared stuck.
   int max_segments = 10000;
   // Snap a sphere that ends its turn stable onto its supports (a correction of at most two
