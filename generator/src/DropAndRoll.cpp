@@ -223,9 +223,12 @@ double circleClosestApproach(const CirclePath& path, const Vec3& q) {
 // Newton on the path's angle for the event where the mover meets q at σ (or, for the floor, its
 // centre reaches σ/2): the closed-form root is accurate to about the rounding of its
 // coefficients over the crossing's slope, and two or three steps take the distance to σ within
-// round-off. A step that does not reduce the residual is not taken (a grazing crossing, where
-// the slope vanishes and the closed form is already the better root).
-double refineEntry(const CirclePath& path, int id, const Vec3& q, double phi, double sigma) {
+// round-off. A step that does not reduce the residual is not taken, and the refinement moves
+// the sphere along the path by at most `reach` in all: at a grazing crossing the slope vanishes,
+// the root's position is ill-conditioned while its distance is not, and a long step could carry
+// the sphere past the next event.
+double refineEntry(const CirclePath& path, int id, const Vec3& q, double phi, double sigma, double reach) {
+  const double start = phi;
   auto residual = [&](double angle, double& slope) {
     const Vec3 x = path.point(angle);
     const Vec3 t = path.radius * (-std::sin(angle) * path.e1 + std::cos(angle) * path.e2);
@@ -242,6 +245,7 @@ double refineEntry(const CirclePath& path, int id, const Vec3& q, double phi, do
   double g = residual(phi, slope);
   for (int iteration = 0; iteration < 4 && g != 0 && slope != 0; ++iteration) {
     const double next = std::max(0.0, phi - g / slope);
+    if (!(path.radius * std::abs(next - start) <= reach)) break;
     double next_slope = 0;
     const double next_g = residual(next, next_slope);
     if (!(std::abs(next_g) < std::abs(g))) break;
@@ -312,10 +316,14 @@ DropAndRoll::Segment DropAndRoll::roll(int self, const Vec3& p, std::span<const 
     std::array<int, 2> set{rolling_on[0], rolling_on.size() > 1 ? rolling_on[1] : -1};
     if (set[1] >= 0 && forces.force[static_cast<std::size_t>(set[1])] > forces.force[static_cast<std::size_t>(set[0])]) std::swap(set[0], set[1]);
     const std::size_t members = set[1] >= 0 ? 2 : 1;
+    // A candidate must also make progress: a pair whose circle releases at once gives nothing.
+    auto admissible = [&](const CirclePath& candidate, std::span<const int> on) {
+      return candidate.end_angle > 0 && enters_none(candidate, on);
+    };
     for (std::size_t i = 0; i < members && members == 2 && !chosen_path; ++i) {
       const Vec3& q = contacts[static_cast<std::size_t>(set[i])].position;
       const CirclePath single = rollOnOne(p, q, (p - q).norm(), randomHorizontal(), tolerance_);
-      if (enters_none(single, std::span<const int>(&set[i], 1))) accept(std::span<const int>(&set[i], 1), single);
+      if (admissible(single, std::span<const int>(&set[i], 1))) accept(std::span<const int>(&set[i], 1), single);
     }
     for (std::size_t i = 0; i < members && !chosen_path; ++i)
       for (std::size_t c = 0; c < contacts.size() && !chosen_path; ++c) {
@@ -323,8 +331,20 @@ DropAndRoll::Segment DropAndRoll::roll(int self, const Vec3& p, std::span<const 
         if (other == set[0] || other == set[1] || contacts[c].id == kFloor) continue;
         const std::array<int, 2> two{set[i], other};
         const auto circle = rollOnTwo(p, contacts[static_cast<std::size_t>(set[i])].position, contacts[c].position, sigma_, sign);
-        if (circle && enters_none(*circle, two)) accept(two, *circle);
+        if (circle && admissible(*circle, two)) accept(two, *circle);
       }
+    // Within round-off of a sphere's top the downhill side is a matter of rounding, not of
+    // gravity: the sphere may roll over the top (rising by less than round-off) and down the
+    // other side, away from the contact that blocks the side it leans to.
+    for (std::size_t i = 0; i < members && !chosen_path; ++i) {
+      const Vec3& q = contacts[static_cast<std::size_t>(set[i])].position;
+      CirclePath over = rollOnOne(p, q, (p - q).norm(), randomHorizontal(), tolerance_);
+      const double from_top = kTwoPi / 4 - over.end_angle;  // θ₀, the start's angle from the top
+      if (!(from_top * from_top <= 2 * kRoundOffDepth)) continue;
+      over.e2 = -over.e2;
+      over.end_angle = kTwoPi / 4 + from_top;
+      if (admissible(over, std::span<const int>(&set[i], 1))) accept(std::span<const int>(&set[i], 1), over);
+    }
     // Every way out runs into a contact: the weight rests on the set alone (its forces balance
     // it to round-off), an equilibrium with no descent. The sphere stays where it is.
     if (!chosen_path) return Segment{p, 0.0, kNoHit, Vec3::Zero(), true};
@@ -405,7 +425,7 @@ DropAndRoll::Segment DropAndRoll::roll(int self, const Vec3& p, std::span<const 
   // keeps (to round-off, whatever the circle's radius); a new contact's angle is refined on the
   // path, not by moving off it onto all constraints at once, which is ill-conditioned on small
   // circles (normals of a pair 2σ apart are nearly opposite).
-  const double phi = best_id == kNoHit ? best : refineEntry(path, best_id, best_q, best, sigma_);
+  const double phi = best_id == kNoHit ? best : refineEntry(path, best_id, best_q, best, sigma_, tolerance_);
   Segment seg{path.point(phi), path.radius * phi, best_id, best_q, false};
   return seg;
 }

@@ -106,4 +106,17 @@ TEST(AdversarialTurnRegression, AtReleaseTheGrazedSupportDoesNotStopTheRollForev
   }
 }
 
+TEST(AdversarialTurnRegression, RefiningAGrazingEventDoesNotCarryTheSpherePastTheNextOne) {
+  // At x ≈ 10³σ the closed-form entry into sphere 0 was grazing; Newton on the angle moved the
+  // sphere 4e-8σ further along the path, 1.2e-8σ into sphere 2.
+  stress::Scene s;
+  s.box = Box{1024, 6};
+  s.mover = Vec3(1022.4318372489474, 2.9999992404806131, 2.9999992702971441);
+  s.frozen = {{1023.0933794895781, 2.2523581077408306, 3.058262470509578}, {1021.7702965965303, 3.7476418922591694, 2.941737529490422},
+              {1022.9846324530705, 3.8266346905041084, 2.89467763633162},  {1022.1027520511018, 3.35934257604249, 3.8732559799443957},
+              {1023.0885386695559, 2.9802299110449839, 3.75389331617786},  {1022.6419731210929, 2.7194286029919441, 2.0634508024553191}};
+  const auto out = stress::runScene(s, shakingOptions(1e-12), 1);
+  EXPECT_LE(out.clearance.overlap, kRoundOff);
+}
+
 }  // namespace
