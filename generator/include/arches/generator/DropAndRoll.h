@@ -62,8 +62,9 @@ struct TurnResult {
   SupportIds supports{kUnstable, kUnstable, kUnstable};
   double path_length = 0;  // in units of length (σ = packing.sigma())
   int segments = 0;
-  // Segments that met a degenerate active set (rank-deficient triple, or a pair with a vertical
-  // axis or 2σ apart) and rolled on the strongest supports instead: counted to show they are rare.
+  // Segments whose balance gave no admissible path (a rank-deficient triple, a pair with a
+  // vertical axis or 2σ apart, or a path starting into a contact it does not roll on) and rolled
+  // on other supports instead (docs/numerics.md): counted to show they are rare.
   int degenerate = 0;
   Vec3 start = Vec3::Zero();  // the centre at the start of the turn (for tracing a turn back)
 };
