@@ -35,7 +35,7 @@ services:
     command: >-
       arches-generator shake --preset ${ARCHES_PRESET:-phi0.580} --n ${ARCHES_N:-2200}
       --equilibrate 0 --cycles ${ARCHES_CYCLES:-6} --sample-every ${ARCHES_SAMPLE_EVERY:-2}
-      --seed ${ARCHES_SEED:-1} --output /tmp/run.pb
+      --seed ${ARCHES_SEED:-1} --overwrite --output /tmp/run.pb
       --stream tcp://0.0.0.0:5555 --store-control tcp://store:5557
     depends_on: [store]
     restart: "no"

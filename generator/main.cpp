@@ -31,6 +31,8 @@ int main(int argc, char** argv) {
   CLI::App app{"arches-generator: hard-sphere deposits by exact drop and roll"};
   app.set_config("--config", "", "read options from a TOML/INI file ([subcommand] sections), e.g. endpoints");
   app.require_subcommand(1);
+  app.footer("Exit codes: 0 done; 1 spheres left unstabilised, the stream did not complete, or another failure; "
+             "2 bad arguments, parameters or checkpoint; 3 the output cannot be written, or exists and --overwrite was not given.");
   auto* sequential = app.add_subcommand("sequential", "sequential deposit: spheres dropped one at a time");
 
   arches::generator::SequentialParameters params;
@@ -53,6 +55,8 @@ int main(int argc, char** argv) {
   arches::generator::stream::StreamOptions stream_options;
   arches::generator::stream::addStreamOptions(*sequential, stream_options);
   sequential->add_option("--json", json, "also write the configuration as JSON");
+  bool overwrite = false;
+  sequential->add_flag("--overwrite", overwrite, "replace existing --output / --json files (without it the run refuses to)");
   sequential->add_option("--progress", progress_every, "log progress every this many spheres (default n/20)");
 
   auto* shake = arches::generator::cli::addShakingCommand(app);
@@ -73,6 +77,8 @@ int main(int argc, char** argv) {
       spdlog::error("arches-generator: give --output, --stream or both");
       return kExitUsage;
     }
+    arches::generator::refuseToReplace(output, overwrite);
+    arches::generator::refuseToReplace(json, overwrite);
     std::unique_ptr<arches::generator::stream::StreamSink> streamer;
     if (stream_options.enabled())
       streamer = std::make_unique<arches::generator::stream::StreamSink>(

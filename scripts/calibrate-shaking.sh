@@ -13,7 +13,7 @@ mkdir -p "$out"
 for setting in "$@"; do
   name=${setting%%:*}; options=${setting#*:}
   # One line per run for xargs; each run logs to its own file.
-  echo "$generator shake $options --cycles $cycles --sample-every 10 --seed $seed --output $out/$name.pb --progress 60 > $out/$name.log 2>&1"
+  echo "$generator shake $options --cycles $cycles --sample-every 10 --seed $seed --overwrite --output $out/$name.pb --progress 60 > $out/$name.log 2>&1"
 done | xargs -P "$jobs" -I{} sh -c '{}'
 files=()
 for setting in "$@"; do files+=("$out/${setting%%:*}.pb.cycles.csv"); done

@@ -277,7 +277,7 @@ generate() {
   if claim sequential "${SEQ_ARGS[*]}"; then
     log "sequential deposit ..."
     rm -f "$DATA/sequential.pb"
-    nice -n "$NICE" "$GEN" sequential "${SEQ_ARGS[@]}" -o "$DATA/sequential.pb" > "$DATA/sequential.log" 2>&1 ||
+    nice -n "$NICE" "$GEN" sequential "${SEQ_ARGS[@]}" --overwrite -o "$DATA/sequential.pb" > "$DATA/sequential.log" 2>&1 ||
       die "sequential deposit failed; see $DATA/sequential.log"
     touch "$DATA/sequential.done"
     log "sequential deposit done: $(tail -n 1 "$DATA/sequential.log" | sed -E 's/^\[[^]]*\] \[[^]]*\] //')"
@@ -294,7 +294,11 @@ generate() {
     fi
     wait_for_slot $((PARALLEL - 1))
     log "$preset: shaking$( [[ -f "$DATA/$preset.ckpt" ]] && echo ', resuming from its checkpoint') ($DATA/$preset.log)"
-    nice -n "$NICE" "$GEN" shake "${args[@]}" -o "$DATA/$preset.pb" --checkpoint "$DATA/$preset.ckpt" --checkpoint-every 50 --resume \
+    # Continue from the checkpoint if there is one; otherwise replace what a run killed before its
+    # first checkpoint left (the run is not .done, so nothing of it is kept).
+    continuation=--overwrite
+    [[ -f "$DATA/$preset.ckpt" ]] && continuation=--resume
+    nice -n "$NICE" "$GEN" shake "${args[@]}" -o "$DATA/$preset.pb" --checkpoint "$DATA/$preset.ckpt" --checkpoint-every 50 "$continuation" \
       --progress 30 >> "$DATA/$preset.log" 2>&1 &
     JOBS[$preset]=$!
     CHILDREN+=("$!")

@@ -86,10 +86,10 @@ echo "[pipeline] $workers analyzer workers; generator ($mode, run $run_id) -> $w
 started=$(date +%s.%N)
 if [[ $mode == shake ]]; then
   "$bin_generator" shake --n "$n" --lx "$box" --ly "$box" --cycles "$cycles" --sample-every "$sample_every" \
-    -A "$amplitude" --mc-sweeps "$mc_sweeps" --seed "$seed" --run-id "$run_id" -o "$output" \
+    -A "$amplitude" --mc-sweeps "$mc_sweeps" --seed "$seed" --run-id "$run_id" --overwrite -o "$output" \
     --stream "$work" --store-control "$control" --progress 10 >"$logs/generator.log" 2>&1 &
 else
-  "$bin_generator" sequential --n "$n" --lx "$box" --ly "$box" --seed "$seed" --run-id "$run_id" -o "$output" \
+  "$bin_generator" sequential --n "$n" --lx "$box" --ly "$box" --seed "$seed" --run-id "$run_id" --overwrite -o "$output" \
     --stream "$work" --store-control "$control" >"$logs/generator.log" 2>&1 &
 fi
 generator_pid=$!

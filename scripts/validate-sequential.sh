@@ -16,7 +16,7 @@ cmake --build "$build" --target arches-generator arches-deposit-check -j2 >/dev/
 files=()
 for seed in $seeds; do
   file="$out/sequential-n$n-s$seed.pb"
-  "$build"/generator/arches-generator sequential --n "$n" --lx "$lx" --ly "$ly" --seed "$seed" --output "$file" --progress "$n" 2>&1 | tail -1
+  "$build"/generator/arches-generator sequential --n "$n" --lx "$lx" --ly "$ly" --seed "$seed" --overwrite --output "$file" --progress "$n" 2>&1 | tail -1
   files+=("$file")
 done
 "$build"/generator/arches-deposit-check --profile --histogram "${files[@]}"

@@ -30,7 +30,7 @@ struct ShakingCommand {
   CLI::Option* amplitude_option = nullptr;
   CLI::Option* sweeps_option = nullptr;
   CLI::Option* delta_option = nullptr;
-  bool resume = false, fixed_step = false;
+  bool resume = false, overwrite = false, fixed_step = false;
   std::uint64_t checkpoint_every = 100;
   double progress_seconds = 10;
   stream::StreamOptions stream;
@@ -55,7 +55,9 @@ ShakingCommand* addShakingCommand(CLI::App& app) {
   s->add_option("--csv", c.csv, "per-cycle CSV (default: <output>.cycles.csv)");
   s->add_option("--checkpoint", c.checkpoint, "checkpoint file, rewritten every --checkpoint-every cycles");
   s->add_option("--checkpoint-every", c.checkpoint_every, "cycles between checkpoints")->capture_default_str()->check(CLI::PositiveNumber);
-  s->add_flag("--resume", c.resume, "continue from --checkpoint (the output files are cut back to it)");
+  s->add_flag("--resume", c.resume,
+              "continue from --checkpoint, which must exist (the output files are cut back to it and must match its digests)");
+  s->add_flag("--overwrite", c.overwrite, "replace existing output, CSV and checkpoint files (without it a fresh run refuses to)");
   s->add_option("--n", p.initial.n, "number of mobile spheres")->capture_default_str()->check(CLI::PositiveNumber);
   s->add_option("--lx", p.initial.box.lx, "box side in x (σ)")->capture_default_str()->check(CLI::PositiveNumber);
   s->add_option("--ly", p.initial.box.ly, "box side in y (σ)")->capture_default_str()->check(CLI::PositiveNumber);
@@ -111,13 +113,17 @@ int runShakingCommand(ShakingCommand* command) {
 
     std::unique_ptr<ShakingRun> run;
     std::unique_ptr<ShakingOutput> files;
-    if (c.resume && std::filesystem::exists(c.checkpoint)) {
+    if (c.resume && c.overwrite) throw InvalidGeometry("--resume and --overwrite exclude each other");
+    if (c.resume && !std::filesystem::exists(c.checkpoint))
+      throw CheckpointError("--resume: checkpoint " + c.checkpoint + " does not exist (start the run without --resume)");
+    if (!c.resume)
+      for (const std::string& path : {c.output, c.csv, c.checkpoint}) refuseToReplace(path, c.overwrite);
+    if (c.resume) {
       const ShakingState state = loadCheckpoint(c.checkpoint);
       run = std::make_unique<ShakingRun>(p, state);
       files = std::make_unique<ShakingOutput>(c.output, c.csv, &state.outputs);
       spdlog::info("resumed from {} at cycle {} ({} samples written)", c.checkpoint, run->cycle(), run->samplesEmitted());
     } else {
-      if (c.resume) spdlog::warn("checkpoint {} does not exist: starting from the beginning", c.checkpoint);
       spdlog::info("sequential deposit: n={} box={}x{} seed={}", p.initial.n, p.initial.box.lx, p.initial.box.ly, p.initial.seed);
       run = std::make_unique<ShakingRun>(p);
       files = std::make_unique<ShakingOutput>(c.output, c.csv);

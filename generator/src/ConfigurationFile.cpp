@@ -1,4 +1,5 @@
 // ConfigurationFile: deterministic delimited output and JSON output.
+#include <filesystem>
 #include "arches/generator/ConfigurationFile.h"
 
 #include <fstream>
@@ -9,6 +10,16 @@
 #include "arches/schema/ConfigurationIO.h"
 
 namespace arches::generator {
+
+void refuseToReplace(const std::string& path, bool overwrite) {
+  if (overwrite || path.empty()) return;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec || size == 0) return;
+  throw OutputError(path + " already exists (" + std::to_string(size) + " bytes); pass --overwrite to replace it" +
+                    " (or --resume to continue the run that wrote it)");
+}
 
 void writeDeterministic(std::ostream& out, const v1::Configuration& config) {
   {

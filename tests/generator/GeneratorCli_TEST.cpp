@@ -33,8 +33,8 @@ std::string temp(const std::string& name) {
 
 TEST(GeneratorCli, WritesAValidReproducibleDeposit) {
   const std::string a = temp("a.pb"), b = temp("b.pb"), json = temp("a.json");
-  ASSERT_EQ(run("sequential --n 120 --lx 4 --ly 4.5 --seed 9 --output " + a + " --json " + json), 0);
-  ASSERT_EQ(run("sequential --n 120 --lx 4 --ly 4.5 --seed 9 --output " + b), 0);
+  ASSERT_EQ(run("sequential --n 120 --lx 4 --ly 4.5 --seed 9 --overwrite --output " + a + " --json " + json), 0);
+  ASSERT_EQ(run("sequential --n 120 --lx 4 --ly 4.5 --seed 9 --overwrite --output " + b), 0);
   EXPECT_EQ(slurp(a), slurp(b));
   const auto configs = arches::schema::readConfigurations(a);
   ASSERT_EQ(configs.size(), 1u);
@@ -73,7 +73,7 @@ int runCheck(const std::string& args, std::string* output = nullptr) { return ru
 // sequential deposit must not have.
 TEST(DepositCheckCli, JudgesEachConfigurationByItsKind) {
   const std::string shaken = temp("shaken.pb"), relabelled = temp("relabelled.pb");
-  ASSERT_EQ(run("shake --n 150 --lx 4 --ly 4 --amplitude 0.1 --mc-sweeps 20 --cycles 2 --sample-every 1 --output " + shaken), 0);
+  ASSERT_EQ(run("shake --n 150 --lx 4 --ly 4 --amplitude 0.1 --mc-sweeps 20 --cycles 2 --sample-every 1 --overwrite --output " + shaken), 0);
   std::string out;
   EXPECT_EQ(runCheck(shaken, &out), 0) << out;
   EXPECT_NE(out.find("expects: shaken"), std::string::npos) << out;
@@ -99,7 +99,7 @@ TEST(CycleCheckCli, ReplaysTheCyclesAfterACheckpoint) {
   const std::string out_pb = temp("cyc.pb"), ckpt = temp("cyc.ckpt");
   std::remove(ckpt.c_str());
   const std::string run_options = "--n 150 --lx 4 --ly 4 --amplitude 0.1 --mc-sweeps 20 --sample-every 1";
-  ASSERT_EQ(run("shake " + run_options + " --cycles 2 --checkpoint " + ckpt + " --checkpoint-every 2 --output " + out_pb), 0);
+  ASSERT_EQ(run("shake " + run_options + " --cycles 2 --checkpoint " + ckpt + " --checkpoint-every 2 --overwrite --output " + out_pb), 0);
   std::string out;
   const std::string check = "--checkpoint " + ckpt + " --n 150 --lx 4 --ly 4 --sample-every 1";
   // The replay is built from the options, and the checkpoint refuses other parameters, naming
@@ -112,4 +112,43 @@ TEST(CycleCheckCli, ReplaysTheCyclesAfterACheckpoint) {
   EXPECT_NE(out.find("overlapping turns: 0"), std::string::npos) << out;
   EXPECT_EQ(runTool(ARCHES_CYCLE_CHECK_EXE, "--checkpoint " + temp("missing.ckpt")), 2);
   EXPECT_EQ(runTool(ARCHES_CYCLE_CHECK_EXE, check + " --amplitude 0.1 --mc-sweeps 20 --tolerance 2"), 2);
+}
+
+// No silent loss: a fresh run does not replace earlier output, --resume needs its checkpoint, and a
+// file changed under its checkpoint is refused instead of continued.
+TEST(GeneratorCli, NeverReplacesOrContinuesOutputItWasNotAskedTo) {
+  const std::string pb = temp("keep.pb"), csv = pb + ".cycles.csv", ckpt = temp("keep.ckpt");
+  for (const auto& f : {pb, csv, ckpt}) std::remove(f.c_str());
+  const std::string shake = "shake --n 150 --lx 4 --ly 4 --amplitude 0.1 --mc-sweeps 20 --sample-every 1 --checkpoint " + ckpt +
+                            " --checkpoint-every 2 --output " + pb;
+  ASSERT_EQ(run(shake + " --cycles 2"), 0);
+  const std::string first = slurp(pb);
+  ASSERT_FALSE(first.empty());
+  // A second fresh run into the same files: refused (exit 3), nothing touched.
+  EXPECT_EQ(run(shake + " --cycles 2"), 3);
+  EXPECT_EQ(slurp(pb), first);
+  EXPECT_EQ(run("sequential --n 50 --lx 4 --ly 4 --output " + pb), 3);
+  EXPECT_EQ(slurp(pb), first);
+  // --resume without its checkpoint is an error, not a fresh start over the output.
+  EXPECT_EQ(run("shake --n 150 --lx 4 --ly 4 --amplitude 0.1 --mc-sweeps 20 --sample-every 1 --cycles 4 --resume --checkpoint " +
+                temp("absent.ckpt") + " --output " + pb),
+            2);
+  EXPECT_EQ(slurp(pb), first);
+  EXPECT_EQ(run(shake + " --cycles 2 --resume --overwrite"), 2);
+  // Resuming onto files the checkpoint covers extends them exactly as an uninterrupted run.
+  ASSERT_EQ(run(shake + " --cycles 4 --resume"), 0);
+  const std::string extended = slurp(pb);
+  EXPECT_EQ(extended.substr(0, first.size()), first);
+  EXPECT_GT(extended.size(), first.size());
+  // A byte flipped inside what the checkpoint covers: the resume refuses (exit 3).
+  {
+    std::fstream f(pb, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(static_cast<std::streamoff>(first.size() / 2));
+    const char flipped = static_cast<char>(first[first.size() / 2] ^ 0x5a);
+    f.write(&flipped, 1);
+  }
+  EXPECT_EQ(run(shake + " --cycles 6 --resume"), 3);
+  // --overwrite replaces them.
+  EXPECT_EQ(run(shake + " --cycles 2 --overwrite"), 0);
+  EXPECT_EQ(slurp(pb), first);
 }

@@ -104,7 +104,9 @@ class Pipeline:
         finally:
             con.close()
 
-    def wait_for(self, predicate, timeout=30, what="condition"):
+    def wait_for(self, predicate, timeout=120, what="condition"):
+        # A hang guard, not a speed limit: with the suite's other tests on the same two cores a
+        # resumed session took more than 30 s to deliver its first 60 results.
         deadline = time.time() + timeout
         while time.time() < deadline:
             try:

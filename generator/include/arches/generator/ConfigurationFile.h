@@ -14,6 +14,10 @@ struct OutputError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Throws OutputError if `path` names an existing non-empty file and `overwrite` is false: no
+// output replaces earlier results without being asked to (--overwrite, or --resume to continue).
+void refuseToReplace(const std::string& path, bool overwrite);
+
 // Appends one length-delimited message; throws OutputError if the stream fails.
 void writeDeterministic(std::ostream& out, const v1::Configuration& config);
 // Overwrites `path` with the delimited stream of one configuration.
