@@ -155,7 +155,7 @@ int main(int argc, char** argv) {
 
   store::StoreOptions serve_options;
   std::size_t max_bytes = transport::kDefaultMaxMessageBytes;
-  std::int64_t batch_ms = 250, resend_ms = 2000;
+  std::int64_t batch_ms = 250, resend_ms = 2000, quarantine_ms = 30000;
   auto* serve_cmd = app.add_subcommand("serve", "receive analysed results and store them");
   serve_cmd->add_option("--db", serve_options.database_path, "SQLite database file")->capture_default_str();
   serve_cmd->add_option("--results", serve_options.result_endpoint, "PULL endpoint to bind for worker results")->capture_default_str();
@@ -166,6 +166,12 @@ int main(int argc, char** argv) {
   serve_cmd->add_option("--exit-after-streams", serve_options.exit_after_streams, "exit once this many streams are complete (0: never)")->capture_default_str();
   serve_cmd->add_option("--max-message-bytes", max_bytes, "largest frame accepted")->capture_default_str();
   serve_cmd->add_option("--hwm", serve_options.sockets.receive_hwm, "receive high-water mark (messages)")->capture_default_str();
+  serve_cmd->add_option("--max-stream-items", serve_options.max_stream_items, "items one stream may declare or send")->capture_default_str();
+  serve_cmd->add_option("--max-open-streams", serve_options.max_open_streams, "streams open (not complete) at once")->capture_default_str();
+  serve_cmd->add_option("--max-description-bytes", serve_options.max_description_bytes, "longest StreamStart description")->capture_default_str();
+  serve_cmd->add_option("--quarantine-ms", quarantine_ms, "how long a result may wait for its stream's StreamStart (ms)")->capture_default_str();
+  serve_cmd->add_flag("--allow-extension", serve_options.allow_extension,
+                      "let a producer session extend a complete analysis with more items (a finished run resumed with more cycles)");
 
   ReplayArgs replay_args;
   // Replays bind their own port so they can run beside a live generator on the default one.
@@ -214,6 +220,7 @@ int main(int argc, char** argv) {
       serve_options.sockets.max_message_bytes = max_bytes;
       serve_options.batch_max_age = std::chrono::milliseconds(batch_ms);
       serve_options.resend_after = std::chrono::milliseconds(resend_ms);
+      serve_options.quarantine_age = std::chrono::milliseconds(quarantine_ms);
       return serve(std::move(serve_options));
     }
     if (*replay_cmd) {

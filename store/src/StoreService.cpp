@@ -83,6 +83,26 @@ void StoreService::receiveResults() {
       Pending p;
       p.result = std::move(*envelope.mutable_result());
       checkResult(p.result, p.config);
+      const std::string& id = p.result.stream_id();
+      if (p.result.item() >= options_.max_stream_items)
+        throw RejectedMessage("out-of-bounds", id + " item " + std::to_string(p.result.item()) + " beyond the largest stream (" +
+                                                   std::to_string(options_.max_stream_items) + " items)");
+      if (!knownStream(id)) {
+        if (quarantine_.size() >= options_.quarantine_max)
+          throw RejectedMessage("unknown-stream", "result for stream '" + id + "', which was never started (quarantine full)");
+        quarantine_.push_back({std::move(p), Clock::now()});
+        continue;
+      }
+      const StreamTracker& t = tracker(id, v1::STREAM_KIND_UNSPECIFIED, {});
+      if (t.expected() && p.result.item() >= *t.expected()) {
+        // Beyond the declared end: refused, unless extensions are allowed, where the items of a
+        // resumed run arrive before the StreamEnd that extends the count; they wait for it.
+        if (!options_.allow_extension || quarantine_.size() >= options_.quarantine_max)
+          throw RejectedMessage("out-of-bounds", id + " item " + std::to_string(p.result.item()) + " beyond the " +
+                                                     std::to_string(*t.expected()) + " items the stream declared");
+        quarantine_.push_back({std::move(p), Clock::now()});
+        continue;
+      }
       if (pending_.empty()) batch_started_ = Clock::now();
       pending_.push_back(std::move(p));
     } catch (const RejectedMessage& why) {
@@ -121,8 +141,18 @@ void StoreService::handleControl(const std::string& route, const v1::Envelope& e
     case v1::Envelope::kStart: {
       const auto& s = envelope.start();
       if (s.stream_id().empty()) throw RejectedMessage("inconsistent", "StreamStart with an empty stream_id");
+      if (s.description().size() > options_.max_description_bytes || s.producer().size() > options_.max_producer_bytes)
+        throw RejectedMessage("out-of-bounds", "StreamStart of " + s.stream_id() + " with a " + std::to_string(s.description().size()) +
+                                                   "-byte description and a " + std::to_string(s.producer().size()) +
+                                                   "-byte producer name (at most " + std::to_string(options_.max_description_bytes) +
+                                                   " and " + std::to_string(options_.max_producer_bytes) + ")");
+      if (!knownStream(s.stream_id()) && openStreams() >= options_.max_open_streams)
+        throw RejectedMessage("out-of-bounds", "StreamStart of " + s.stream_id() + ": " + std::to_string(openStreams()) +
+                                                   " streams are open, the most this store accepts");
       StreamTracker& t = tracker(s.stream_id(), s.kind(), s.request(), s.producer(), s.description());
       t.producer_route = route;
+      t.session_route = route;
+      admitQuarantined(s.stream_id());
       sendStatus(s.stream_id(), t, {});
       return;
     }
@@ -131,13 +161,16 @@ void StoreService::handleControl(const std::string& route, const v1::Envelope& e
       if (h.stream_id().empty()) throw RejectedMessage("inconsistent", "Heartbeat with an empty stream_id");
       if (!streams_.count(h.stream_id()) && !writer_.findStream(h.stream_id())) {
         // Unknown stream (its StreamStart was lost): analysis 0 tells the producer to re-send it.
-        v1::Envelope reply;
-        reply.mutable_status()->set_stream_id(h.stream_id());
-        (void)control_.send(zmq::buffer(route), zmq::send_flags::sndmore | zmq::send_flags::dontwait);
-        (void)control_.send(transport::encode(reply), zmq::send_flags::dontwait);
+        askForStart(route, h.stream_id());
         return;
       }
       StreamTracker& t = tracker(h.stream_id(), v1::STREAM_KIND_UNSPECIFIED, {});
+      if (t.session_route != route) {
+        // Not the peer of this process's session (the store restarted, or a stranger): no
+        // state changes; the producer re-sends its StreamStart.
+        askForStart(route, h.stream_id());
+        return;
+      }
       t.producer_route = route;
       sendStatus(h.stream_id(), t, {});
       return;
@@ -145,7 +178,23 @@ void StoreService::handleControl(const std::string& route, const v1::Envelope& e
     case v1::Envelope::kEnd: {
       const auto& e = envelope.end();
       if (e.stream_id().empty()) throw RejectedMessage("inconsistent", "StreamEnd with an empty stream_id");
+      if (e.expected_items() > options_.max_stream_items)
+        throw RejectedMessage("out-of-bounds", "StreamEnd of " + e.stream_id() + " declares " + std::to_string(e.expected_items()) +
+                                                   " items, more than the largest stream (" + std::to_string(options_.max_stream_items) + ")");
+      if (!knownStream(e.stream_id()))
+        throw RejectedMessage("unknown-stream", "StreamEnd of '" + e.stream_id() + "', which was never started");
       StreamTracker& t = tracker(e.stream_id(), v1::STREAM_KIND_UNSPECIFIED, {});
+      if (t.session_route != route) {
+        // Only the peer that started this process's session may end it. With no session (the
+        // store restarted) the producer is asked to start one; a session held by another peer
+        // makes this a stranger's StreamEnd, refused.
+        askForStart(route, e.stream_id());
+        if (t.session_route.empty()) return;
+        throw RejectedMessage("unexpected", "StreamEnd of " + e.stream_id() + " from a peer that did not start it");
+      }
+      if (t.completion_recorded && t.expected() && *t.expected() < e.expected_items() && !options_.allow_extension)
+        throw RejectedMessage("inconsistent", "stream " + e.stream_id() + " is complete with " + std::to_string(*t.expected()) +
+                                                  " items; a complete analysis is not reopened (serve --allow-extension)");
       if (t.expected() && *t.expected() > e.expected_items())
         throw RejectedMessage("inconsistent", "stream " + e.stream_id() + " announced " +
                                                   std::to_string(e.expected_items()) + " items, earlier " +
@@ -171,6 +220,7 @@ void StoreService::handleControl(const std::string& route, const v1::Envelope& e
                      e.expected_items(), t.stored());
       }
       t.setExpected(e.expected_items(), now);
+      admitQuarantined(e.stream_id());
       completeIfDone(e.stream_id(), t);
       sendStatus(e.stream_id(), t, {});
       return;
@@ -179,6 +229,63 @@ void StoreService::handleControl(const std::string& route, const v1::Envelope& e
       throw RejectedMessage("unexpected", std::string("a ") + transport::bodyName(envelope.body_case()) +
                                               " on the control socket");
   }
+}
+
+void StoreService::askForStart(const std::string& route, const std::string& stream_id) {
+  v1::Envelope reply;
+  reply.mutable_status()->set_stream_id(stream_id);
+  try {
+    (void)control_.send(zmq::buffer(route), zmq::send_flags::sndmore | zmq::send_flags::dontwait);
+    (void)control_.send(transport::encode(reply), zmq::send_flags::dontwait);
+  } catch (const zmq::error_t& e) {
+    if (!transport::isInterrupted(e)) throw;
+  }
+}
+
+bool StoreService::knownStream(const std::string& stream_id) {
+  return streams_.count(stream_id) > 0 || writer_.findStream(stream_id).has_value();
+}
+
+std::size_t StoreService::openStreams() const {
+  std::size_t open = 0;
+  for (const auto& [id, t] : streams_) open += !t->complete();
+  return open;
+}
+
+void StoreService::admitQuarantined(const std::string& stream_id) {
+  const auto it = streams_.find(stream_id);
+  const auto expected = it != streams_.end() ? it->second->expected() : std::nullopt;
+  std::vector<Quarantined> kept;
+  for (auto& q : quarantine_) {
+    if (q.pending.result.stream_id() != stream_id || (expected && q.pending.result.item() >= *expected)) {
+      kept.push_back(std::move(q));
+      continue;
+    }
+    if (pending_.empty()) batch_started_ = Clock::now();
+    pending_.push_back(std::move(q.pending));
+  }
+  quarantine_ = std::move(kept);
+}
+
+void StoreService::expireQuarantine() {
+  const auto now = Clock::now();
+  std::vector<Quarantined> kept;
+  for (auto& q : quarantine_) {
+    if (now - q.since < options_.quarantine_age) {
+      kept.push_back(std::move(q));
+      continue;
+    }
+    const auto& r = q.pending.result;
+    if (knownStream(r.stream_id()))
+      rejections_.record("results", RejectedMessage("out-of-bounds", r.stream_id() + " item " + std::to_string(r.item()) +
+                                                                         " beyond the declared end, not extended within " +
+                                                                         std::to_string(options_.quarantine_age.count()) + " ms"));
+    else
+      rejections_.record("results", RejectedMessage("unknown-stream", "result for stream '" + r.stream_id() +
+                                                                          "', which was not started within " +
+                                                                          std::to_string(options_.quarantine_age.count()) + " ms"));
+  }
+  quarantine_ = std::move(kept);
 }
 
 void StoreService::sendStatus(const std::string& stream_id, StreamTracker& t, const std::vector<std::uint64_t>& resend) {
@@ -270,6 +377,7 @@ bool StoreService::awaitedByProducer() const {
 }
 
 void StoreService::checkStreams() {
+  expireQuarantine();
   const auto now = Clock::now();
   for (auto& [id, t] : streams_) {
     if (t->complete()) {
@@ -326,6 +434,8 @@ StoreStats StoreService::run() {
     }
   }
   flush();
+  if (!quarantine_.empty())
+    spdlog::warn("[store] {} results of streams never started (or beyond their declared end) not stored", quarantine_.size());
   stats_.rejected = rejections_.total();
   spdlog::info("[store] stopped: {} received, {} stored, {} duplicates, {} bridges, rejected: {}", stats_.received,
                stats_.stored, stats_.duplicates, stats_.bridges, rejections_.summary());

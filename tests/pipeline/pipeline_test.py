@@ -242,6 +242,13 @@ class Shutdown(PipelineTest):
         worker = p.start_worker("w1", work)
         good = read_delimited(p.generate_shaken(os.path.join(p.dir, "s.pb"), seed=9, cycles=5))
         ctx = zmq.Context()
+        control = ctx.socket(zmq.DEALER)  # the stream is started (the store refuses unstarted ones)
+        control.connect(p.control)
+        start = pipeline_pb2.Envelope(protocol_version=1)
+        start.start.stream_id = "unended"
+        control.send(start.SerializeToString())
+        self.assertTrue(control.poll(10000), "the store answers the StreamStart")
+        control.recv()
         push = ctx.socket(zmq.PUSH)
         push.bind(work)
         for k, c in enumerate(good):  # bare work items: no stream end, so no early flush
@@ -255,6 +262,7 @@ class Shutdown(PipelineTest):
         self.assertEqual(p.stop(worker), 0)
         self.assertEqual(p.stop(store), 0, p.read_log("store"))
         push.close(linger=0)
+        control.close(linger=0)
         ctx.term()
         self.assertIn(f"flushing {len(good)} pending results", p.read_log("store"))
         self.assertEqual(p.query("SELECT COUNT(*) FROM configuration_results"), [(len(good),)])
@@ -294,7 +302,7 @@ class Resume(PipelineTest):
     def test_stopped_killed_resumed_and_extended_run_loses_nothing(self):
         p = self.p
         self.work = p.endpoint("work")
-        store = p.start_store()
+        store = p.start_store("--allow-extension")
         worker = p.start_worker("w1", self.work)
         # Stopped by a signal: the end is not announced, so the analysis stays incomplete. The
         # worker is paused first, so the generator's pipe and queue fill: configurations written
@@ -411,6 +419,79 @@ class BadInput(PipelineTest):
             self.assertIn(f"rejected {category}", worker_log, category)
         summary = [l for l in store_log.splitlines() if "[store] stopped" in l][-1]
         self.assertRegex(summary, r"oversized=2 ")  # one on each of the store's sockets
+
+
+class ProtocolAbuse(PipelineTest):
+    """The store's protocol state machine against a peer that speaks the protocol but lies: a
+    forged StreamEnd, a 2^63 count, 30 MiB descriptions, results for a stream that never started
+    and an item 2^64 - 1 are refused and counted, and nothing stored changes."""
+
+    def test_forged_control_and_results_are_refused(self):
+        import zmq
+        from arches.v1 import pipeline_pb2
+        p = self.p
+        store = p.start_store("--quarantine-ms", "1500")
+        work, attack = p.endpoint("work"), p.endpoint("attack")
+        worker = p.start_worker("w1", work, attack)
+        items = os.path.join(p.dir, "items.pb")
+        good = read_delimited(p.generate_shaken(os.path.join(p.dir, "s.pb"), seed=3, cycles=2))
+        write_delimited(items, copies(good, 2, "good"))
+        self.assertEqual(p.wait(p.feed([items], work, "good")), 0, p.read_log("feed"))
+        state = "SELECT analysis_id, expected_items, completed_at IS NOT NULL FROM analyses ORDER BY analysis_id"
+        before, db_bytes = p.query(state), os.path.getsize(p.db)
+        self.assertEqual(before, [(1, 2, 1)])
+
+        ctx = zmq.Context()
+        forger = ctx.socket(zmq.DEALER)
+        forger.connect(p.control)
+
+        def envelope(**body):
+            e = pipeline_pb2.Envelope(protocol_version=1)
+            for name, fields in body.items():
+                getattr(e, name).CopyFrom(fields)
+            return e.SerializeToString()
+
+        # A lone StreamEnd from a stranger, then a session of its own: the complete analysis stays.
+        forger.send(envelope(end=pipeline_pb2.StreamEnd(stream_id="good", expected_items=3)))
+        forger.send(envelope(start=pipeline_pb2.StreamStart(stream_id="good", kind=pipeline_pb2.STREAM_KIND_REPLAY)))
+        time.sleep(0.3)
+        forger.send(envelope(end=pipeline_pb2.StreamEnd(stream_id="good", expected_items=3)))
+        # A count of 2^63, and three 30 MiB descriptions.
+        forger.send(envelope(start=pipeline_pb2.StreamStart(stream_id="huge", kind=pipeline_pb2.STREAM_KIND_REPLAY)))
+        time.sleep(0.3)
+        forger.send(envelope(end=pipeline_pb2.StreamEnd(stream_id="huge", expected_items=1 << 63)))
+        for k in range(3):
+            forger.send(envelope(start=pipeline_pb2.StreamStart(stream_id=f"wordy{k}", description="x" * (30 << 20))))
+        # Work for a stream that never starts, and item 2^64 - 1 of the complete one: the worker
+        # analyses both; the store must refuse the results.
+        to_worker = ctx.socket(zmq.PUSH)
+        to_worker.bind(attack)
+        for stream_id, item in (("ghost", 0), ("good", (1 << 64) - 1)):
+            w = pipeline_pb2.WorkItem(stream_id=stream_id, item=item, configuration=good[0].SerializeToString(),
+                                      kind=pipeline_pb2.STREAM_KIND_REPLAY)
+            w.request.sphere_states = w.request.bridges = True
+            to_worker.send(envelope(work=w))
+        time.sleep(4)  # past the 1.5 s quarantine
+        for sock in (forger, to_worker):
+            sock.close(linger=1000)
+        ctx.term()
+
+        self.assertIsNone(store.poll(), "store still running")
+        after = p.query(state)
+        self.assertEqual([row for row in after if row[0] == 1], before, "the complete analysis is untouched")
+        self.assertEqual(p.query("SELECT COUNT(*) FROM configuration_results"), [(2,)])
+        self.assertEqual(p.query("SELECT COUNT(*) FROM analyses WHERE stream_id IN ('ghost', 'huge')"), [(1,)])
+        self.assertEqual(p.query("SELECT expected_items FROM analyses WHERE stream_id = 'huge'"), [(None,)])
+        self.assertEqual(p.query("SELECT COUNT(*) FROM analyses WHERE stream_id LIKE 'wordy%'"), [(0,)])
+        self.assertLess(os.path.getsize(p.db) - db_bytes, 1 << 20, "descriptions were not stored")
+        self.assertEqual(p.stop(store), 0)
+        self.assertEqual(p.stop(worker), 0)
+        log = p.read_log("store")
+        summary = [line for line in log.splitlines() if "[store] stopped" in line][-1]
+        self.assertRegex(summary, r"out-of-bounds=5\b")    # 2^63, three descriptions, item 2^64 - 1
+        self.assertRegex(summary, r"unknown-stream=1\b")   # the ghost's result, after its quarantine
+        self.assertRegex(summary, r"unexpected=1\b")       # the stranger's StreamEnd
+        self.assertRegex(summary, r"inconsistent=1\b")     # reopening the complete analysis
 
 
 if __name__ == "__main__":

@@ -58,6 +58,8 @@ TEST(Producer, ResendsWhatTheStoreMissesAndFinishesOnComplete) {
   Producer producer(ctx, options);
   worker.connect("inproc://work");
   ASSERT_EQ(store.next().body_case(), v1::Envelope::kStart);
+  // The store answers the StreamStart: the session is open (a StreamEnd is sent only within one).
+  store.status("s1", 0, 0, false);
 
   for (int i = 0; i < 5; ++i) producer.send("config-" + std::to_string(i));
   std::vector<std::uint64_t> seen;

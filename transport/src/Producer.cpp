@@ -42,17 +42,19 @@ void Producer::sendControl(const v1::Envelope& envelope) {
 
 void Producer::sendStartOrHeartbeat() {
   v1::Envelope envelope;
-  if (ending_) {
-    auto* end = envelope.mutable_end();
-    end->set_stream_id(options_.stream_id);
-    end->set_expected_items(next_item_);
-  } else if (!acknowledged_) {
+  // The store accepts a StreamEnd only within a session its StreamStart opened (a restarted store
+  // answers with analysis 0 and the session is opened again first).
+  if (!acknowledged_) {
     auto* start = envelope.mutable_start();
     start->set_stream_id(options_.stream_id);
     start->set_kind(options_.kind);
     *start->mutable_request() = options_.request;
     start->set_producer(options_.producer_name);
     start->set_description(options_.description);
+  } else if (ending_) {
+    auto* end = envelope.mutable_end();
+    end->set_stream_id(options_.stream_id);
+    end->set_expected_items(next_item_);
   } else {
     auto* beat = envelope.mutable_heartbeat();
     beat->set_stream_id(options_.stream_id);

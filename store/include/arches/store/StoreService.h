@@ -35,6 +35,16 @@ struct StoreOptions {
   std::size_t resend_max = 1024;
   std::uint64_t exit_after_streams = 0;          // 0: serve until a signal
   std::chrono::milliseconds stats_interval{10000};
+  // The protocol's bounds (a peer that breaks them is refused, counted and logged, never stored).
+  std::uint64_t max_stream_items = 1000000000;   // items one stream may declare or send
+  std::size_t max_description_bytes = 4096;      // StreamStart description
+  std::size_t max_producer_bytes = 256;          // StreamStart producer name
+  std::size_t max_open_streams = 256;            // streams not yet complete, in this process
+  std::size_t quarantine_max = 1024;             // results held for a stream not yet started
+  std::chrono::milliseconds quarantine_age{30000};
+  // A complete analysis is final; with this, a producer session (StreamStart, then StreamEnd from
+  // the same peer) may extend it with more items (a finished run resumed with more cycles).
+  bool allow_extension = false;
 };
 
 struct StoreStats {
@@ -71,6 +81,12 @@ class StoreService {
                          const std::string& producer = {}, const std::string& description = {});
   void sendStatus(const std::string& stream_id, StreamTracker& t, const std::vector<std::uint64_t>& resend);
   void completeIfDone(const std::string& stream_id, StreamTracker& t);
+  // Analysis 0 in a status: "start a session (StreamStart) first".
+  void askForStart(const std::string& route, const std::string& stream_id);
+  bool knownStream(const std::string& stream_id);
+  std::size_t openStreams() const;
+  void admitQuarantined(const std::string& stream_id);
+  void expireQuarantine();
 
   StoreOptions options_;
   Database db_;
@@ -80,6 +96,13 @@ class StoreService {
   transport::Rejections rejections_{"store"};
   std::map<std::string, std::unique_ptr<StreamTracker>> streams_;
   std::vector<Pending> pending_;
+  // Results whose stream has not started yet (a worker can be faster than the StreamStart):
+  // admitted when it starts, refused when they are too old or too many.
+  struct Quarantined {
+    Pending pending;
+    StreamTracker::Clock::time_point since;
+  };
+  std::vector<Quarantined> quarantine_;
   StreamTracker::Clock::time_point batch_started_{};
   std::set<std::string> completed_;
   StoreStats stats_;

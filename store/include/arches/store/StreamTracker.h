@@ -34,6 +34,9 @@ class StreamTracker {
 
   // ROUTER routing id of the producer's latest control message (where statuses go).
   std::string producer_route;
+  // Routing id of the peer whose StreamStart opened this process's session for the stream:
+  // StreamEnd and Heartbeat count only from it (others are asked to start a session first).
+  std::string session_route;
   bool completion_recorded = false;   // completed_at written
   bool version_recorded = false;      // analyzer_version written
 
