@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include "arches/schema/ConfigurationIO.h"
@@ -23,6 +24,11 @@ namespace {
 
 using namespace arches;
 
+// Exit codes (also in --help and docs/pipeline.md).
+constexpr int kExitFailure = 1;     // database, file or socket error
+constexpr int kExitUsage = 2;       // bad arguments
+constexpr int kExitIncomplete = 3;  // replay/feed: the stream was not confirmed complete
+
 int serve(store::StoreOptions options) {
   transport::ShutdownSignal::install();
   zmq::context_t context(1);
@@ -34,6 +40,7 @@ int serve(store::StoreOptions options) {
 
 // How a producer's stream ended, for its one-line report.
 std::string outcome(const transport::ProducerSummary& summary) {
+  if (summary.no_worker) return ", INTERRUPTED: no analyzer worker took the configurations within --timeout; nothing more was sent";
   if (summary.interrupted)
     return std::string(", INTERRUPTED: end not announced, the analysis stays incomplete") +
            (summary.confirmed ? " (every item sent is stored)" : " (some items sent are not confirmed stored)");
@@ -66,19 +73,24 @@ int replay(ReplayArgs& args) {
   p.producer_name = std::string("arches-store replay ") + ARCHES_VERSION;
   p.description = "replay of " + args.selection.describe() + " from " + args.db;
   p.completion_timeout = std::chrono::milliseconds(static_cast<std::int64_t>(args.timeout_s * 1000));
+  p.worker_timeout = p.completion_timeout;
   zmq::context_t context(1);
   transport::Producer producer(context, p);
   spdlog::info("[replay] stream {}: {} on {}", p.stream_id, p.description, p.work_endpoint);
+  std::uint64_t matched = 0;
   try {
-    store::forEachSelected(db, args.selection, [&](const store::StoredConfiguration& c) { producer.send(c.raw); });
+    store::forEachSelected(db, args.selection, [&](const store::StoredConfiguration& c) {
+      ++matched;
+      producer.send(c.raw);
+    });
   } catch (const transport::Interrupted& e) {
-    spdlog::warn("[replay] {}", e.what());
+    spdlog::error("[replay] {}", e.what());
   }
   const transport::ProducerSummary summary = producer.finish();
-  if (summary.items == 0) spdlog::warn("[replay] the selection matched no configuration");
-  std::cout << "replay " << p.stream_id << ": " << summary.items << " configurations, analysis_id "
+  if (matched == 0) spdlog::warn("[replay] the selection matched no configuration");
+  std::cout << "replay " << p.stream_id << ": " << summary.items << " configurations sent, analysis_id "
             << summary.analysis_id << outcome(summary) << ", " << summary.resent << " re-sent\n";
-  return summary.complete ? 0 : 3;
+  return summary.complete ? 0 : kExitIncomplete;
 }
 
 struct FeedArgs {
@@ -100,6 +112,7 @@ int feed(FeedArgs& args) {
   p.producer_name = std::string("arches-store feed ") + ARCHES_VERSION;
   p.description = "feed of " + std::to_string(args.inputs.size()) + " file(s)";
   p.completion_timeout = std::chrono::milliseconds(static_cast<std::int64_t>(args.timeout_s * 1000));
+  p.worker_timeout = p.completion_timeout;
   zmq::context_t context(1);
   transport::Producer producer(context, p);
   try {
@@ -112,12 +125,12 @@ int feed(FeedArgs& args) {
       }
     }
   } catch (const transport::Interrupted& e) {
-    spdlog::warn("[feed] {}", e.what());
+    spdlog::error("[feed] {}", e.what());
   }
   const transport::ProducerSummary summary = producer.finish();
-  std::cout << "feed " << p.stream_id << ": " << summary.items << " configurations, analysis_id "
+  std::cout << "feed " << p.stream_id << ": " << summary.items << " configurations sent, analysis_id "
             << summary.analysis_id << outcome(summary) << ", " << summary.resent << " re-sent\n";
-  return summary.complete ? 0 : 3;
+  return summary.complete ? 0 : kExitIncomplete;
 }
 
 struct ExportArgs {
@@ -148,7 +161,13 @@ int exportConfiguration(const ExportArgs& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  spdlog::set_default_logger(spdlog::stderr_color_mt("arches-store"));
+  spdlog::set_pattern("[%Y-%m-%d %H:%M:%S.%e] [%^%l%$] %v");
   CLI::App app{"arches-store: SQLite store, replay and export for the arches pipeline"};
+  app.footer("Exit codes: 0 done (serve: stopped by a signal or --exit-after-streams); 1 a database, file or socket error; "
+             "2 bad arguments; 3 replay/feed: the stream was not confirmed complete (no worker or store within --timeout, "
+             "or interrupted). Logs and errors go to stderr, one line each; replay, feed, export and summary print their "
+             "results on stdout.");
   app.set_config("--config", "", "read options from a TOML/INI file ([subcommand] sections), e.g. endpoints");
   app.set_version_flag("--version", std::string(ARCHES_VERSION));
   app.require_subcommand(1);
@@ -188,7 +207,7 @@ int main(int argc, char** argv) {
   replay_cmd->add_option("--bind", replay_args.producer.work_endpoint, "PUSH endpoint to bind; workers connect")->capture_default_str();
   replay_cmd->add_option("--control", replay_args.producer.control_endpoint, "the store's control endpoint")->capture_default_str();
   replay_cmd->add_option("--stream-id", replay_args.producer.stream_id, "stream id (default: generated)");
-  replay_cmd->add_option("--timeout", replay_args.timeout_s, "seconds to wait for the store to confirm")->capture_default_str();
+  replay_cmd->add_option("--timeout", replay_args.timeout_s, "seconds to wait for a worker to take each configuration, and for the store to confirm the stream")->capture_default_str();
   replay_cmd->add_option("--max-message-bytes", replay_max_bytes, "largest frame accepted")->capture_default_str();
 
   ExportArgs export_args;
@@ -207,14 +226,18 @@ int main(int argc, char** argv) {
   feed_cmd->add_option("--bind", feed_args.producer.work_endpoint, "PUSH endpoint to bind; workers connect")->capture_default_str();
   feed_cmd->add_option("--control", feed_args.producer.control_endpoint, "the store's control endpoint")->capture_default_str();
   feed_cmd->add_option("--stream-id", feed_args.producer.stream_id, "stream id (default: generated)");
-  feed_cmd->add_option("--timeout", feed_args.timeout_s, "seconds to wait for the store to confirm")->capture_default_str();
+  feed_cmd->add_option("--timeout", feed_args.timeout_s, "seconds to wait for a worker to take each configuration, and for the store to confirm the stream")->capture_default_str();
 
   std::string summary_db = "data/arches.db", summary_run;
   auto* summary_cmd = app.add_subcommand("summary", "print runs, analyses and mean descriptors");
   summary_cmd->add_option("--db", summary_db, "SQLite database file")->capture_default_str();
   summary_cmd->add_option("--run", summary_run, "only this run");
 
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : kExitUsage;
+  }
   try {
     if (*serve_cmd) {
       serve_options.sockets.max_message_bytes = max_bytes;
@@ -236,7 +259,7 @@ int main(int argc, char** argv) {
     }
   } catch (const std::exception& e) {
     spdlog::error("[arches-store] {}", e.what());
-    return 1;
+    return kExitFailure;
   }
   return 0;
 }

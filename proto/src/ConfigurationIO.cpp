@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include <google/protobuf/stubs/logging.h>
 #include <google/protobuf/io/coded_stream.h>
 #include <google/protobuf/io/zero_copy_stream_impl.h>
 #include <google/protobuf/util/delimited_message_util.h>
@@ -13,6 +14,35 @@
 namespace arches::schema {
 
 namespace {
+
+// libprotobuf reports some parse failures (invalid UTF-8 in a string field) on stderr itself,
+// on a line of its own next to ours. Its messages are kept here instead, per thread, and go into
+// the one-line error of the read that caused them.
+thread_local std::string last_protobuf_message;
+
+void keepProtobufMessage(google::protobuf::LogLevel, const char*, int, const std::string& message) {
+  last_protobuf_message = message;
+}
+
+const bool protobuf_log_kept = [] {
+  google::protobuf::SetLogHandler(&keepProtobufMessage);
+  return true;
+}();
+
+// What libprotobuf said about the last failed parse, as ": <message>", or nothing.
+std::string protobufSays() {
+  std::string said;
+  said.swap(last_protobuf_message);
+  while (!said.empty() && std::isspace(static_cast<unsigned char>(said.back()))) said.pop_back();
+  return said.empty() ? said : ": " + said;
+}
+
+// The first line of a status text (the JSON parser appends the offending lines and a caret).
+std::string firstLine(const std::string& text) {
+  std::string line = text.substr(0, text.find('\n'));
+  while (!line.empty() && std::isspace(static_cast<unsigned char>(line.back()))) line.pop_back();
+  return line;
+}
 
 std::ifstream openOrThrow(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -94,9 +124,10 @@ bool DelimitedReader::next(google::protobuf::Message& message) {
                       std::to_string(size) + " bytes, more than the limit of " + std::to_string(kMaxMessageBytes));
   const auto limit = coded.PushLimit(static_cast<int>(size));
   message.Clear();
+  last_protobuf_message.clear();
   if (!message.ParseFromCodedStream(&coded) || !coded.ConsumedEntireMessage() || coded.BytesUntilLimit() != 0)
     throw DecodeError("'" + impl_->path + "': message " + std::to_string(impl_->index) + " (" + std::to_string(size) +
-                      " bytes) is truncated or not a " + message.GetTypeName());
+                      " bytes) is truncated or not a " + message.GetTypeName() + protobufSays());
   coded.PopLimit(limit);
   ++impl_->index;
   return true;
@@ -152,7 +183,7 @@ void fromJson(const std::string& json, google::protobuf::Message& message, const
   options.ignore_unknown_fields = false;
   message.Clear();
   const auto status = google::protobuf::util::JsonStringToMessage(json, &message, options);
-  if (!status.ok()) throw DecodeError(what + " is not a valid " + message.GetTypeName() + ": " + status.ToString());
+  if (!status.ok()) throw DecodeError(what + " is not a valid " + message.GetTypeName() + ": " + firstLine(status.ToString()));
 }
 
 void parseBinary(const void* data, std::size_t size, google::protobuf::Message& message, const std::string& what) {
@@ -160,8 +191,9 @@ void parseBinary(const void* data, std::size_t size, google::protobuf::Message& 
     throw DecodeError(what + " is " + std::to_string(size) + " bytes, more than the limit of " +
                       std::to_string(kMaxMessageBytes));
   message.Clear();
+  last_protobuf_message.clear();
   if (!message.ParseFromArray(data, static_cast<int>(size)))
-    throw DecodeError(what + " (" + std::to_string(size) + " bytes) is truncated or not a " + message.GetTypeName());
+    throw DecodeError(what + " (" + std::to_string(size) + " bytes) is truncated or not a " + message.GetTypeName() + protobufSays());
 }
 
 std::string versionString() { return ARCHES_VERSION; }

@@ -412,8 +412,10 @@ StoreStats StoreService::run() {
       if (!transport::isInterrupted(e)) throw;
       continue;
     }
-    if (items[0].revents & ZMQ_POLLIN) receiveResults();
+    // Control first: a StreamStart that arrived with results of its stream opens the stream
+    // before they are read, so they do not wait in the quarantine.
     if (items[1].revents & ZMQ_POLLIN) receiveControl();
+    if (items[0].revents & ZMQ_POLLIN) receiveResults();
     const auto now = Clock::now();
     if (pending_.size() >= options_.batch_max_items ||
         (!pending_.empty() && (now - batch_started_ >= options_.batch_max_age || awaitedByProducer())))

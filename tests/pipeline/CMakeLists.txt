@@ -13,7 +13,8 @@ foreach(test_case
     Shutdown.test_sigterm_flushes_what_was_received
     Resume.test_stopped_killed_resumed_and_extended_run_loses_nothing
     BadInput.test_bad_input_on_every_socket
-    ProtocolAbuse.test_forged_control_and_results_are_refused)
+    ProtocolAbuse.test_forged_control_and_results_are_refused
+    Errors.test_one_line_errors_exit_codes_and_replay_timeout)
   add_test(NAME pipeline.${test_case}
            COMMAND ${ARCHES_PYTHON3} -m unittest -v pipeline_test.${test_case}
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})

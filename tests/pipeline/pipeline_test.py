@@ -494,5 +494,59 @@ class ProtocolAbuse(PipelineTest):
         self.assertRegex(summary, r"inconsistent=1\b")     # reopening the complete analysis
 
 
+class Errors(PipelineTest):
+    """Errors are one line on stderr with a documented exit code; replay honours --timeout."""
+
+    def run_tool(self, argv, timeout=120):
+        # The timeout is a hang guard; nothing here depends on how fast the machine is.
+        return subprocess.run(argv, capture_output=True, text=True, timeout=timeout, cwd=self.p.dir)
+
+    def test_one_line_errors_exit_codes_and_replay_timeout(self):
+        p = self.p
+        missing = self.run_tool([p.store, "summary", "--db", os.path.join(p.dir, "absent.db")])
+        self.assertEqual(missing.returncode, 1)
+        self.assertEqual(missing.stdout, "")
+        self.assertEqual(len(missing.stderr.strip().splitlines()), 1, missing.stderr)
+        self.assertIn("cannot open database", missing.stderr)
+        self.assertEqual(self.run_tool([p.store, "serve", "--no-such-flag"]).returncode, 2)
+        self.assertIn("Exit codes:", self.run_tool([p.store, "--help"]).stdout)
+
+        # Bad JSON (a bare NaN) and invalid UTF-8 in a run id: one line each, naming the problem.
+        seq = read_delimited(p.generate_sequential(os.path.join(p.dir, "d.pb"), seed=2, n=60, side=3))[0]
+        from google.protobuf import json_format
+        text = json_format.MessageToJson(seq)
+        bad_json = os.path.join(p.dir, "nan.json")
+        with open(bad_json, "w") as f:
+            f.write(re.sub(r'"diameter": [0-9.]+', '"diameter": NaN', text, count=1))
+        raw = bytearray(open(os.path.join(p.dir, "d.pb"), "rb").read())
+        at = raw.find(seq.run_id.encode())
+        raw[at] = 0xFF
+        bad_utf8 = os.path.join(p.dir, "utf8.pb")
+        open(bad_utf8, "wb").write(bytes(raw))
+        for path, says in ((bad_json, "not a valid arches.v1.Configuration"), (bad_utf8, "invalid UTF-8")):
+            r = self.run_tool([p.analyzer, "analyze", "--input", path, "--output", os.path.join(p.dir, "out.json")])
+            self.assertEqual(r.returncode, 3, r.stderr)
+            self.assertEqual(len(r.stderr.strip().splitlines()), 1, r.stderr)
+            self.assertIn(says, r.stderr)
+
+        # A replay with no worker gives up after --timeout and says why (exit 3).
+        items = os.path.join(p.dir, "items.pb")
+        write_delimited(items, copies([seq], 2, "stored"))
+        store = p.start_store()
+        work = p.endpoint("work")
+        worker = p.start_worker("w1", work)
+        self.assertEqual(p.wait(p.feed([items], work, "stored")), 0, p.read_log("feed"))
+        self.assertEqual(p.stop(worker), 0)
+        started = time.monotonic()
+        r = self.run_tool([p.store, "replay", "--db", p.db, "--bind", p.endpoint("nobody"), "--control", p.control,
+                           "--timeout", "1"])
+        self.assertEqual(r.returncode, 3, r.stdout + r.stderr)
+        self.assertIn("no analyzer worker took item 0", r.stderr)
+        self.assertIn("INTERRUPTED: no analyzer worker", r.stdout)
+        self.assertNotIn("matched no configuration", r.stderr)
+        self.assertLess(time.monotonic() - started, 100, "the replay waited for its --timeout, not forever")
+        self.assertEqual(p.stop(store), 0)
+
+
 if __name__ == "__main__":
     unittest.main()

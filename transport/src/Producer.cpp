@@ -169,8 +169,14 @@ std::uint64_t Producer::send(std::string configuration_bytes) {
   if (ending_) throw std::logic_error("Producer::send after finish() on stream " + options_.stream_id);
   const std::uint64_t item = next_item_;
   zmq::message_t frame = workFrame(item, configuration_bytes);
-  if (!pushWork(std::move(frame), Clock::time_point::max(), true))
-    throw Interrupted("stream " + options_.stream_id + " interrupted before item " + std::to_string(item));
+  const auto deadline = options_.worker_timeout.count() > 0 ? Clock::now() + options_.worker_timeout : Clock::time_point::max();
+  if (!pushWork(std::move(frame), deadline, true)) {
+    if (ShutdownSignal::requested())
+      throw Interrupted("stream " + options_.stream_id + " interrupted before item " + std::to_string(item));
+    no_worker_ = true;
+    throw WorkerTimeout("no analyzer worker took item " + std::to_string(item) + " of stream " + options_.stream_id + " within " +
+                        std::to_string(options_.worker_timeout.count() / 1000.0).substr(0, 5) + " s on " + options_.work_endpoint);
+  }
   retained_.emplace(item, std::move(configuration_bytes));
   ++next_item_;
   serviceControl(milliseconds(0));
@@ -218,7 +224,7 @@ void Producer::idle(milliseconds wait) {
 }
 
 ProducerSummary Producer::finish() {
-  if (ShutdownSignal::requested()) return finishInterrupted();
+  if (ShutdownSignal::requested() || no_worker_) return finishInterrupted();
   ending_ = true;
   sendStartOrHeartbeat();
   const auto started = Clock::now();
@@ -249,6 +255,7 @@ ProducerSummary Producer::finishInterrupted() {
   }
   ProducerSummary summary = summarise();
   summary.interrupted = true;
+  summary.no_worker = no_worker_;
   summary.confirmed = retained_.empty();
   spdlog::warn("[producer] stream {} interrupted after item {}: end not announced, so its analysis stays incomplete; "
                "{}",

@@ -28,6 +28,11 @@ struct Interrupted : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// No analyzer worker took an item within ProducerOptions::worker_timeout.
+struct WorkerTimeout : Interrupted {
+  using Interrupted::Interrupted;
+};
+
 struct ProducerOptions {
   std::string work_endpoint = kDefaultWorkEndpoint;        // bound here; workers connect
   std::string control_endpoint = kDefaultControlEndpoint;  // the store's ROUTER; connected
@@ -41,6 +46,9 @@ struct ProducerOptions {
   // How long finish() waits for the store to confirm the stream (0: forever). After a
   // shutdown signal it waits at most shutdown_grace.
   std::chrono::milliseconds completion_timeout{std::chrono::minutes(10)};
+  // How long send() waits for an analyzer worker to take an item (0: as long as it takes, as a
+  // generator run does); past it send() throws WorkerTimeout and the stream ends unannounced.
+  std::chrono::milliseconds worker_timeout{0};
   std::chrono::milliseconds shutdown_grace{std::chrono::seconds(10)};
   // Index of the first item this session sends: a resumed generator run continues its stream
   // at the number of configurations it had already emitted (item == sequence for a run), so
@@ -63,6 +71,7 @@ struct ProducerSummary {
   // the store had stored every item sent before the producer left.
   bool interrupted = false;
   bool confirmed = false;
+  bool no_worker = false;          // interrupted because no worker took an item in time
   std::uint64_t rejected = 0;      // bad frames received on the control channel
 };
 
@@ -115,7 +124,8 @@ class Producer {
   std::set<std::uint64_t> unrecoverable_;  // earlier sessions' items `recover` did not find
   bool backfilled_ = false;  // the gap below first_item has been queued (once, at the first answer)
   std::uint64_t analysis_id_ = 0;
-  bool acknowledged_ = false;   // the store has answered at least once
+  bool acknowledged_ = false;
+  bool no_worker_ = false;      // send() gave up waiting for a worker   // the store has answered at least once
   bool ending_ = false;
   bool complete_ = false;
   std::chrono::steady_clock::time_point last_control_{};
