@@ -14,6 +14,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(ARCHES_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ARCHES_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(ARCHES_WERROR "Treat warnings as errors" OFF)
+option(ARCHES_FUZZ "Build the libFuzzer targets (clang; scripts/fuzz.sh)" OFF)
 
 # Every dependency is a Debian package (scripts/install-deps.sh lists them).
 find_package(Eigen3 3.3 CONFIG REQUIRED)
@@ -52,4 +53,8 @@ endif()
 if(ARCHES_BUILD_BENCHMARKS)
   find_package(benchmark CONFIG REQUIRED)
   add_subdirectory(bench)
+endif()
+
+if(ARCHES_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -3,6 +3,7 @@
 #   scripts/install-deps.sh              build, test and plotting dependencies
 #   scripts/install-deps.sh --docker     also the Docker engine, compose v1 and debootstrap
 #   scripts/install-deps.sh --build-only what compiling the executables needs (docker/Dockerfile)
+#   scripts/install-deps.sh --fuzz       also clang and its libFuzzer/sanitizer runtimes (scripts/fuzz.sh)
 set -euo pipefail
 
 # One list for every place that installs: the image's build stage uses --build-only.
@@ -20,7 +21,8 @@ case "${1:-}" in
   "") packages=("${build_packages[@]}" "${test_packages[@]}") ;;
   --docker) packages=("${build_packages[@]}" "${test_packages[@]}" docker.io docker-compose debootstrap iproute2) ;;
   --build-only) packages=("${build_packages[@]}") ;;
-  *) echo "[deps] error: unknown option '$1' (--docker or --build-only)" >&2; exit 2 ;;
+  --fuzz) packages=("${build_packages[@]}" "${test_packages[@]}" clang libclang-rt-14-dev) ;;
+  *) echo "[deps] error: unknown option '$1' (--docker, --build-only or --fuzz)" >&2; exit 2 ;;
 esac
 
 missing=()

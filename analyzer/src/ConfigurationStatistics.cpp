@@ -98,13 +98,17 @@ SlabPackingFraction ConfigurationStatistics::packingFraction(const Configuration
 
   // Free surface: columns at least 2σ wide, so each holds several top spheres, and the mean of
   // their highest centres smooths the rough top layer.
-  const int ncx = std::max(1, static_cast<int>(std::floor(box.lx / (2.0 * sigma))));
-  const int ncy = std::max(1, static_cast<int>(std::floor(box.ly / (2.0 * sigma))));
+  // At most 1024 a side (boxes beyond 2048σ get wider columns), so a box as wide as validation
+  // allows cannot ask for an impossible grid.
+  constexpr double kMaxColumns = 1024;
+  const int ncx = static_cast<int>(std::clamp(std::floor(box.lx / (2.0 * sigma)), 1.0, kMaxColumns));
+  const int ncy = static_cast<int>(std::clamp(std::floor(box.ly / (2.0 * sigma)), 1.0, kMaxColumns));
   column_top_.assign(static_cast<std::size_t>(ncx) * ncy, -std::numeric_limits<double>::infinity());
   for (std::int32_t i = 0; i < n; ++i) {
     const Vec3 p = box.wrap(view.position(i));
-    const int cx = std::clamp(static_cast<int>(std::floor(p.x() / box.lx * ncx)), 0, ncx - 1);
-    const int cy = std::clamp(static_cast<int>(std::floor(p.y() / box.ly * ncy)), 0, ncy - 1);
+    // Clamped before the conversion: a wrapped coordinate can sit a rounding outside the box.
+    const int cx = static_cast<int>(std::clamp(std::floor(p.x() / box.lx * ncx), 0.0, ncx - 1.0));
+    const int cy = static_cast<int>(std::clamp(std::floor(p.y() / box.ly * ncy), 0.0, ncy - 1.0));
     double& top = column_top_[static_cast<std::size_t>(cy) * ncx + cx];
     top = std::max(top, p.z());
   }

@@ -2,10 +2,19 @@
 #include "arches/generator/CellList.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
 namespace arches::generator {
+
+namespace {
+std::string shortNumber(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.6g", v);
+  return buffer;
+}
+}  // namespace
 
 CellList::CellList(Box box, double min_cell) : box_(box) {
   if (!(std::isfinite(min_cell) && min_cell > 0))
@@ -13,6 +22,11 @@ CellList::CellList(Box box, double min_cell) : box_(box) {
   if (!(box.lx >= min_cell && box.ly >= min_cell))
     throw InvalidGeometry("cell list: box " + std::to_string(box.lx) + " × " + std::to_string(box.ly) +
                           " is smaller than one cell of side " + std::to_string(min_cell));
+  // A grid of more than 4096 × 4096 columns is refused before its size overflows anything.
+  constexpr double kMaxColumns = 4096;
+  if (!(box.lx / min_cell <= kMaxColumns && box.ly / min_cell <= kMaxColumns))
+    throw InvalidGeometry("cell list: box " + shortNumber(box.lx) + " × " + shortNumber(box.ly) + " is more than 4096 cells of side " +
+                          shortNumber(min_cell) + " wide");
   nx_ = std::max(1, static_cast<int>(std::floor(box.lx / min_cell)));
   ny_ = std::max(1, static_cast<int>(std::floor(box.ly / min_cell)));
   cx_ = box.lx / nx_;

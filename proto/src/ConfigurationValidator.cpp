@@ -18,10 +18,17 @@ std::string num(double v) {
   return buffer;
 }
 
-void checkCoordinates(const google::protobuf::RepeatedField<double>& xyz, const char* name) {
+// Beyond 10⁹ diameters from the origin a coordinate's rounding exceeds 1e-7σ and wrapping it
+// into the box loses its position; no packing puts a sphere there.
+constexpr double kMaxCoordinateInDiameters = 1e9;
+
+void checkCoordinates(const google::protobuf::RepeatedField<double>& xyz, const char* name, double diameter) {
   if (xyz.size() % 3 != 0) fail(std::string(name) + " has " + std::to_string(xyz.size()) + " values, not a multiple of 3");
-  for (int k = 0; k < xyz.size(); ++k)
+  for (int k = 0; k < xyz.size(); ++k) {
     if (!std::isfinite(xyz[k])) fail(std::string(name) + "[" + std::to_string(k) + "] = " + num(xyz[k]) + " is not finite");
+    if (std::abs(xyz[k]) > kMaxCoordinateInDiameters * diameter)
+      fail(std::string(name) + "[" + std::to_string(k) + "] = " + num(xyz[k]) + " is more than 10⁹ diameters from the origin");
+  }
 }
 
 }  // namespace
@@ -38,9 +45,14 @@ void validate(const v1::Configuration& config, const ValidationOptions& options)
     fail("diameter = " + num(config.diameter()) + " must be finite and positive");
   if ((box.periodic_x() && box.lx() < config.diameter()) || (box.periodic_y() && box.ly() < config.diameter()))
     fail("a periodic box side is shorter than the sphere diameter");
+  // Far beyond any packing (10⁶σ is 10¹² spheres in one layer); larger boxes only overflow the
+  // column and cell counts the analysis derives from them.
+  constexpr double kMaxBoxSideInDiameters = 1e6;
+  if (box.lx() / config.diameter() > kMaxBoxSideInDiameters || box.ly() / config.diameter() > kMaxBoxSideInDiameters)
+    fail("box " + num(box.lx()) + " × " + num(box.ly()) + " is more than 10⁶ diameters (" + num(config.diameter()) + ") wide");
 
-  checkCoordinates(config.positions(), "positions");
-  checkCoordinates(config.base_positions(), "base_positions");
+  checkCoordinates(config.positions(), "positions", config.diameter());
+  checkCoordinates(config.base_positions(), "base_positions", config.diameter());
   const long long n_mobile = config.positions_size() / 3;
   const long long n_base = config.base_positions_size() / 3;
   if (options.require_mobile_spheres && n_mobile == 0) fail("no mobile spheres (empty configuration)");

@@ -33,8 +33,9 @@ TEST_P(AdversarialTurns, EndCleanFiniteAndTerminate) {
     ASSERT_NE(out.turn.status, TurnStatus::SegmentLimit) << stress::familyName(family) << " instance " << k;
     // At x ≈ 10³σ a coordinate's rounding alone is 1.1e-13σ; the overlap there is a few of those.
     ASSERT_LE(out.clearance.overlap, kRoundOff) << stress::familyName(family) << " instance " << k << ", parameter " << scene.parameter;
-    if (out.turn.status == TurnStatus::Stable)
+    if (out.turn.status == TurnStatus::Stable) {
       ASSERT_LE(out.clearance.support_gap, tolerance * (1 + 1e-6) + 1e-15) << stress::familyName(family) << " instance " << k;
+    }
   }
 }
 

@@ -84,12 +84,23 @@ TEST(ConfigurationValidator, RejectsNonFiniteCoordinates) {
   c = smallConfiguration();
   c.set_base_positions(0, std::numeric_limits<double>::infinity());
   EXPECT_THAT(errorOf(c), HasSubstr("base_positions[0] = inf"));
+  // Found by the fuzzer: x = 4e236 passed, and wrapping it into the box gave garbage.
+  c = smallConfiguration();
+  c.set_positions(0, 4e236);
+  EXPECT_THAT(errorOf(c), HasSubstr("is more than 10⁹ diameters from the origin"));
 }
 
 TEST(ConfigurationValidator, RejectsBadBoxAndVersion) {
   auto c = smallConfiguration();
   c.mutable_box()->set_lx(-1);
   EXPECT_THAT(errorOf(c), HasSubstr("box.lx"));
+  // Found by the fuzzer: a box 3.4e38σ wide passed, and the φ columns then overflowed an int.
+  c = smallConfiguration();
+  c.mutable_box()->set_ly(3.4e38);
+  EXPECT_THAT(errorOf(c), HasSubstr("more than 10⁶ diameters"));
+  c = smallConfiguration();
+  c.mutable_box()->set_lx(1e6);
+  EXPECT_EQ(errorOf(c), "");
   c = smallConfiguration();
   c.set_schema_version(7);
   EXPECT_THAT(errorOf(c), HasSubstr("schema_version 7"));

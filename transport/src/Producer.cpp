@@ -175,7 +175,7 @@ std::uint64_t Producer::send(std::string configuration_bytes) {
       throw Interrupted("stream " + options_.stream_id + " interrupted before item " + std::to_string(item));
     no_worker_ = true;
     throw WorkerTimeout("no analyzer worker took item " + std::to_string(item) + " of stream " + options_.stream_id + " within " +
-                        std::to_string(options_.worker_timeout.count() / 1000.0).substr(0, 5) + " s on " + options_.work_endpoint);
+                        std::to_string(options_.worker_timeout.count()) + " ms on " + options_.work_endpoint);
   }
   retained_.emplace(item, std::move(configuration_bytes));
   ++next_item_;
