@@ -170,6 +170,11 @@ std::uint64_t Producer::send(std::string configuration_bytes) {
   const std::uint64_t item = next_item_;
   zmq::message_t frame = workFrame(item, configuration_bytes);
   const auto deadline = options_.worker_timeout.count() > 0 ? Clock::now() + options_.worker_timeout : Clock::time_point::max();
+  // A bounded producer (replay, feed) lets the store open the stream before its first item goes
+  // out, so the results do not wait in the store's quarantine for the StreamStart.
+  while (!acknowledged_ && item == options_.first_item && options_.worker_timeout.count() > 0 && Clock::now() < deadline &&
+         !ShutdownSignal::requested())
+    serviceControl(milliseconds(20));
   if (!pushWork(std::move(frame), deadline, true)) {
     if (ShutdownSignal::requested())
       throw Interrupted("stream " + options_.stream_id + " interrupted before item " + std::to_string(item));
