@@ -5,7 +5,7 @@
 #include <fstream>
 #include <sstream>
 
-#include <google/protobuf/stubs/logging.h>
+#include <google/protobuf/stubs/logging.h>  // SetLogHandler: where protobuf 3.21 declares it
 #include <google/protobuf/io/coded_stream.h>
 #include <google/protobuf/io/zero_copy_stream_impl.h>
 #include <google/protobuf/util/delimited_message_util.h>

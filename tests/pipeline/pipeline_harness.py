@@ -105,8 +105,8 @@ class Pipeline:
             con.close()
 
     def wait_for(self, predicate, timeout=120, what="condition"):
-        # A hang guard, not a speed limit: with the suite's other tests on the same two cores a
-        # resumed session took more than 30 s to deliver its first 60 results.
+        # A hang guard, not a speed limit: the conditions waited for take longer the busier the
+        # machine, and a test must not fail for that.
         deadline = time.time() + timeout
         while time.time() < deadline:
             try:

@@ -471,7 +471,10 @@ class ProtocolAbuse(PipelineTest):
                                       kind=pipeline_pb2.STREAM_KIND_REPLAY)
             w.request.sphere_states = w.request.bridges = True
             to_worker.send(envelope(work=w))
-        time.sleep(4)  # past the 1.5 s quarantine
+        # Progress, not time: both results reached the store and were refused (the ghost's once
+        # its 1.5 s quarantine ran out), whatever the machine's speed.
+        p.wait_for(lambda: "rejected unknown-stream" in p.read_log("store")
+                   and "item 18446744073709551615 beyond" in p.read_log("store"), what="both forged results refused")
         for sock in (forger, to_worker):
             sock.close(linger=1000)
         ctx.term()
