@@ -17,7 +17,7 @@ RUN apt-get update \
       libprotobuf32 libzmq5 libsqlite3-0 libspdlog1.10 libfmt9 sqlite3 \
  && rm -rf /var/lib/apt/lists/* \
  && useradd --create-home --uid 10001 arches \
- && mkdir -p /data && chown arches /data
+ && mkdir -p /data /keys && chown arches /data /keys && chmod 700 /keys
 COPY --from=build /opt/arches /opt/arches
 ENV PATH=/opt/arches/bin:$PATH
 USER arches

@@ -24,12 +24,12 @@ trap cleanup EXIT
 
 docker/base-image.sh
 echo "[docker] building the image"
-compose build --quiet store
+compose build --quiet keys
 compose down -v --remove-orphans >/dev/null 2>&1 || true
-echo "[docker] compose up: store, generator (N=$ARCHES_N, $ARCHES_CYCLES cycles), 2 analyzer replicas"
+echo "[docker] compose up: keys, store, generator (N=$ARCHES_N, $ARCHES_CYCLES cycles), 2 analyzer replicas"
 compose up -d
 mapfile -t ids < <(compose ps -q)
-((${#ids[@]} == 4)) || { echo "[docker] expected 4 containers, found ${#ids[@]}" >&2; compose ps >&2; exit 1; }
+((${#ids[@]} == 5)) || { echo "[docker] expected 5 containers, found ${#ids[@]}" >&2; compose ps >&2; exit 1; }
 
 failed=0
 for id in "${ids[@]}"; do
@@ -39,6 +39,13 @@ for id in "${ids[@]}"; do
   [[ $code == 0 ]] || failed=1
 done
 if ((failed)); then compose logs --no-color --tail 40 >&2; exit 1; fi
+
+# Every socket was CURVE-authenticated: the store admitted the generator and both analyzers.
+store_log=$(compose logs --no-color store)
+grep -q "CURVE (3 client keys)" <<<"$store_log" || { echo "[docker] the store did not run with CURVE" >&2; exit 1; }
+admitted=$(grep -c "admitted client" <<<"$store_log" || true)
+((admitted >= 3)) || { echo "[docker] expected >= 3 admitted CURVE clients at the store, found $admitted" >&2; exit 1; }
+echo "[docker] CURVE: the store admitted $admitted client connections"
 
 # What the store wrote, read from the volume by one throw-away container of the same image.
 stats=$(compose run --rm --no-deps -T store sqlite3 -batch -noheader -separator ' ' /data/arches.db \

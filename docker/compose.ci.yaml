@@ -2,6 +2,6 @@
 # compose bridge network cannot reach Debian's archive from these machines).
 version: "3.8"
 services:
-  store:
+  keys:
     build:
       network: host

@@ -99,6 +99,9 @@ int main(int argc, char** argv) {
   } catch (const arches::generator::OutputError& e) {
     spdlog::error("arches-generator: output error: {}", e.what());
     return kExitOutput;
+  } catch (const arches::transport::SecurityError& e) {
+    spdlog::error("arches-generator: {}", e.what());
+    return kExitUsage;
   } catch (const std::exception& e) {
     spdlog::error("arches-generator: {}", e.what());
     return kExitFailure;

@@ -6,6 +6,10 @@ cd "$(dirname "$0")/.."
 if [[ ${ARCHES_SKIP_DOCKER:-0} == 1 ]]; then scripts/install-deps.sh; else scripts/install-deps.sh --docker; fi
 scripts/build.sh
 ctest --test-dir "${ARCHES_BUILD_DIR:-build}" --output-on-failure -j "$(nproc)" --timeout 900
+# The C++ suites again under AddressSanitizer and UBSan, in build-asan/ (ARCHES_SKIP_SANITIZERS=1: not).
+if [[ ${ARCHES_SKIP_SANITIZERS:-0} != 1 ]]; then
+  scripts/sanitize.sh
+fi
 if [[ ${ARCHES_SKIP_DOCKER:-0} != 1 ]]; then
   docker/ci-check.sh
 fi

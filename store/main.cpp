@@ -1,6 +1,6 @@
 // arches-store: the pipeline's SQLite store. `serve` receives analysed results; `replay` sends
 // stored configurations back to analyzer workers under a new analysis id; `export` writes a
-// configuration for OVITO; `summary` prints what the database holds.
+// configuration for OVITO; `summary` prints what the database holds; `keygen` makes CURVE keys.
 #include <fstream>
 #include <iostream>
 #include <random>
@@ -18,6 +18,7 @@
 #include "arches/store/StoreSummary.h"
 #include "arches/transport/Producer.h"
 #include "arches/transport/RequestSpec.h"
+#include "arches/transport/Security.h"
 #include "arches/transport/ShutdownSignal.h"
 
 namespace {
@@ -52,6 +53,7 @@ struct ReplayArgs {
   std::string cycles;
   std::string request = "all";
   transport::ProducerOptions producer;
+  transport::SecurityFiles security;
   store::ReplaySelection selection;
   std::string run;
   double timeout_s = 600;
@@ -74,6 +76,7 @@ int replay(ReplayArgs& args) {
   p.description = "replay of " + args.selection.describe() + " from " + args.db;
   p.completion_timeout = std::chrono::milliseconds(static_cast<std::int64_t>(args.timeout_s * 1000));
   p.worker_timeout = p.completion_timeout;
+  p.security = transport::loadSecurity(args.security);
   zmq::context_t context(1);
   transport::Producer producer(context, p);
   spdlog::info("[replay] stream {}: {} on {}", p.stream_id, p.description, p.work_endpoint);
@@ -97,8 +100,24 @@ struct FeedArgs {
   std::vector<std::string> inputs;
   std::string request = "all";
   transport::ProducerOptions producer;
+  transport::SecurityFiles security;
   double timeout_s = 600;
 };
+
+struct KeygenArgs {
+  std::string dir = "keys";
+  std::vector<std::string> names;
+  bool overwrite = false;
+};
+
+// One CURVE key pair per name: NAME.key (secret, 0600) and NAME.pub in the directory.
+int keygen(const KeygenArgs& args) {
+  for (const auto& name : args.names) {
+    const auto files = transport::writeKeyPair(transport::generateKeyPair(), args.dir, name, args.overwrite);
+    std::cout << name << ": " << files.pair.string() << " (secret) " << files.public_key.string() << " (public)\n";
+  }
+  return 0;
+}
 
 // Streams configuration files (length-delimited, as arches-generator writes them) into the
 // pipeline as one stream, e.g. to analyse and store runs made without --stream.
@@ -113,6 +132,7 @@ int feed(FeedArgs& args) {
   p.description = "feed of " + std::to_string(args.inputs.size()) + " file(s)";
   p.completion_timeout = std::chrono::milliseconds(static_cast<std::int64_t>(args.timeout_s * 1000));
   p.worker_timeout = p.completion_timeout;
+  p.security = transport::loadSecurity(args.security);
   zmq::context_t context(1);
   transport::Producer producer(context, p);
   try {
@@ -191,6 +211,8 @@ int main(int argc, char** argv) {
   serve_cmd->add_option("--quarantine-ms", quarantine_ms, "how long a result may wait for its stream's StreamStart (ms)")->capture_default_str();
   serve_cmd->add_flag("--allow-extension", serve_options.allow_extension,
                       "let a producer session extend a complete analysis with more items (a finished run resumed with more cycles)");
+  transport::SecurityFiles serve_security;
+  transport::addSecurityOptions(*serve_cmd, serve_security, transport::kBinds);
 
   ReplayArgs replay_args;
   // Replays bind their own port so they can run beside a live generator on the default one.
@@ -209,6 +231,7 @@ int main(int argc, char** argv) {
   replay_cmd->add_option("--stream-id", replay_args.producer.stream_id, "stream id (default: generated)");
   replay_cmd->add_option("--timeout", replay_args.timeout_s, "seconds to wait for a worker to take each configuration, and for the store to confirm the stream")->capture_default_str();
   replay_cmd->add_option("--max-message-bytes", replay_max_bytes, "largest frame accepted")->capture_default_str();
+  transport::addSecurityOptions(*replay_cmd, replay_args.security, transport::kBinds | transport::kStoreClient);
 
   ExportArgs export_args;
   auto* export_cmd = app.add_subcommand("export", "write one configuration with its bridge labels for OVITO");
@@ -227,6 +250,13 @@ int main(int argc, char** argv) {
   feed_cmd->add_option("--control", feed_args.producer.control_endpoint, "the store's control endpoint")->capture_default_str();
   feed_cmd->add_option("--stream-id", feed_args.producer.stream_id, "stream id (default: generated)");
   feed_cmd->add_option("--timeout", feed_args.timeout_s, "seconds to wait for a worker to take each configuration, and for the store to confirm the stream")->capture_default_str();
+  transport::addSecurityOptions(*feed_cmd, feed_args.security, transport::kBinds | transport::kStoreClient);
+
+  KeygenArgs keygen_args;
+  auto* keygen_cmd = app.add_subcommand("keygen", "make CURVE key pairs: NAME.key (secret, mode 600) and NAME.pub per name");
+  keygen_cmd->add_option("names", keygen_args.names, "one key pair per name, e.g. store generator analyzer")->required();
+  keygen_cmd->add_option("--dir", keygen_args.dir, "directory to write them to")->capture_default_str();
+  keygen_cmd->add_flag("--overwrite", keygen_args.overwrite, "replace existing key files (peers trusting the old keys are locked out)");
 
   std::string summary_db = "data/arches.db", summary_run;
   auto* summary_cmd = app.add_subcommand("summary", "print runs, analyses and mean descriptors");
@@ -244,6 +274,7 @@ int main(int argc, char** argv) {
       serve_options.batch_max_age = std::chrono::milliseconds(batch_ms);
       serve_options.resend_after = std::chrono::milliseconds(resend_ms);
       serve_options.quarantine_age = std::chrono::milliseconds(quarantine_ms);
+      serve_options.security = transport::loadSecurity(serve_security);
       return serve(std::move(serve_options));
     }
     if (*replay_cmd) {
@@ -251,12 +282,16 @@ int main(int argc, char** argv) {
       return replay(replay_args);
     }
     if (*feed_cmd) return feed(feed_args);
+    if (*keygen_cmd) return keygen(keygen_args);
     if (*export_cmd) return exportConfiguration(export_args);
     if (*summary_cmd) {
       store::Database db(summary_db, store::Database::Mode::ReadOnly);
       store::printSummary(std::cout, db, summary_run.empty() ? std::nullopt : std::optional<std::string>(summary_run));
       return 0;
     }
+  } catch (const transport::SecurityError& e) {
+    spdlog::error("[arches-store] {}", e.what());
+    return kExitUsage;
   } catch (const std::exception& e) {
     spdlog::error("[arches-store] {}", e.what());
     return kExitFailure;

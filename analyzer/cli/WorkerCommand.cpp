@@ -16,6 +16,7 @@ CLI::App* addWorkerCommand(CLI::App& app, WorkerCommandOptions& options) {
   cmd->add_option("--max-items", options.worker.max_items, "exit after analysing this many (0: no limit)");
   cmd->add_option("--idle-exit", options.idle_exit_s, "exit after this many seconds without work (0: never)");
   cmd->add_option("--max-message-bytes", options.max_message_bytes, "largest frame accepted")->capture_default_str();
+  transport::addSecurityOptions(*cmd, options.security, transport::kStoreClient | transport::kProducerClient);
   return cmd;
 }
 
@@ -24,6 +25,7 @@ int runWorker(WorkerCommandOptions& options) {
   options.worker.sockets.max_message_bytes = options.max_message_bytes;
   options.worker.idle_exit = std::chrono::milliseconds(static_cast<std::int64_t>(options.idle_exit_s * 1000));
   try {
+    options.worker.security = transport::loadSecurity(options.security);
     zmq::context_t context(1);
     Worker worker(context, options.worker);
     worker.run();

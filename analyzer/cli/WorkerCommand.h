@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include "arches/analyzer/Worker.h"
+#include "arches/transport/Security.h"
 
 namespace arches::analyzer::cli {
 
@@ -11,6 +12,7 @@ struct WorkerCommandOptions {
   WorkerOptions worker;
   std::size_t max_message_bytes = transport::kDefaultMaxMessageBytes;
   double idle_exit_s = 0;
+  transport::SecurityFiles security;
 };
 
 CLI::App* addWorkerCommand(CLI::App& app, WorkerCommandOptions& options);

@@ -37,8 +37,17 @@ Worker::Worker(zmq::context_t& context, WorkerOptions options)
   if (options_.name.empty()) options_.name = defaultName();
   // Results already analysed are worth waiting for at shutdown.
   output_.set(zmq::sockopt::linger, 5000);
-  for (const auto& endpoint : options_.inputs) transport::connectSocket(input_, endpoint);
-  transport::connectSocket(output_, options_.results);
+  const auto& producer_keys = options_.security.producer_keys;
+  if (producer_keys.size() > 1 && producer_keys.size() != options_.inputs.size())
+    throw std::invalid_argument("give one --producer-key for all inputs or one per --input: " +
+                                std::to_string(producer_keys.size()) + " keys for " +
+                                std::to_string(options_.inputs.size()) + " inputs");
+  for (std::size_t i = 0; i < options_.inputs.size(); ++i) {
+    std::optional<std::string> key;
+    if (!producer_keys.empty()) key = producer_keys[producer_keys.size() == 1 ? 0 : i];
+    transport::connectSocket(input_, options_.inputs[i], options_.security, key, "--producer-key");
+  }
+  transport::connectSocket(output_, options_.results, options_.security, options_.security.store_key, "--store-key");
   spdlog::info("[worker {}] pulling from {} input(s), results to {}", options_.name, options_.inputs.size(),
                options_.results);
 }

@@ -185,6 +185,9 @@ int runShakingCommand(ShakingCommand* command) {
   } catch (const OutputError& e) {
     spdlog::error("arches-generator shake: output error: {}", e.what());
     return kExitOutput;
+  } catch (const transport::SecurityError& e) {
+    spdlog::error("arches-generator shake: {}", e.what());
+    return kExitUsage;
   } catch (const std::exception& e) {
     spdlog::error("arches-generator shake: {}", e.what());
     return kExitFailure;

@@ -27,6 +27,7 @@ void addStreamOptions(CLI::App& command, StreamOptions& options) {
       ->capture_default_str();
   command.add_option("--stream-timeout", options.timeout_s, "seconds to wait for the store to confirm the run")
       ->capture_default_str();
+  transport::addSecurityOptions(command, options.security, transport::kBinds | transport::kStoreClient);
 }
 
 namespace {
@@ -117,6 +118,7 @@ void StreamSink::loop(std::promise<void>& ready) {
     p.producer_name = "arches-generator";
     p.completion_timeout = milliseconds(static_cast<std::int64_t>(options_.timeout_s * 1000));
     p.first_item = first_item_;
+    p.security = transport::loadSecurity(options_.security);
     if (!file_.empty()) p.recover = [path = file_](const std::vector<std::uint64_t>& items) { return readBack(path, items); };
     producer = std::make_unique<transport::Producer>(context, p);
     spdlog::info("streaming run {} to workers on {} (store control {})", stream_id_, p.work_endpoint,

@@ -18,6 +18,7 @@
 
 #include "arches/transport/Endpoints.h"
 #include "arches/transport/Producer.h"
+#include "arches/transport/Security.h"
 #include "arches/v1/configuration.pb.h"
 
 namespace arches::generator::stream {
@@ -28,10 +29,11 @@ struct StreamOptions {
   std::string request = "all";
   double timeout_s = 600;      // how long to wait at the end for the store's confirmation
   std::size_t queue = 4;       // configurations buffered before the simulation waits
+  transport::SecurityFiles security;  // CURVE keys: server for the workers, client of the store
   bool enabled() const { return !work_endpoint.empty(); }
 };
 
-// --stream, --store-control, --analysis and --stream-timeout on a subcommand.
+// --stream, --store-control, --analysis, --stream-timeout and the CURVE key options on a subcommand.
 void addStreamOptions(CLI::App& command, StreamOptions& options);
 
 class StreamSink {

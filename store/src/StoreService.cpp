@@ -36,10 +36,14 @@ StoreService::StoreService(zmq::context_t& context, StoreOptions options)
   control_.set(zmq::sockopt::rcvhwm, 1000);
   // The final "complete" status must reach the producer after the store decides to exit.
   control_.set(zmq::sockopt::linger, 2000);
-  transport::bindSocket(results_, options_.result_endpoint);
-  transport::bindSocket(control_, options_.control_endpoint);
-  spdlog::info("[store] database {} (schema v{}), results on {}, control on {}", options_.database_path,
-               currentSchemaVersion(db_), options_.result_endpoint, options_.control_endpoint);
+  admissions_.push_back(transport::bindSocket(context, results_, options_.result_endpoint, options_.security,
+                                              "results", rejections_));
+  admissions_.push_back(transport::bindSocket(context, control_, options_.control_endpoint, options_.security,
+                                              "control", rejections_));
+  spdlog::info("[store] database {} (schema v{}), results on {}, control on {}, {}", options_.database_path,
+               currentSchemaVersion(db_), options_.result_endpoint, options_.control_endpoint,
+               options_.security.own ? "CURVE (" + std::to_string(options_.security.allowed.size()) + " client keys)"
+                                     : std::string("plain text"));
 }
 
 StoreService::~StoreService() = default;

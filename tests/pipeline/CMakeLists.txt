@@ -14,11 +14,12 @@ foreach(test_case
     Resume.test_stopped_killed_resumed_and_extended_run_loses_nothing
     BadInput.test_bad_input_on_every_socket
     ProtocolAbuse.test_forged_control_and_results_are_refused
+    Curve.test_authenticated_pipeline_refuses_strangers
     Errors.test_one_line_errors_exit_codes_and_replay_timeout)
   add_test(NAME pipeline.${test_case}
            COMMAND ${ARCHES_PYTHON3} -m unittest -v pipeline_test.${test_case}
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(pipeline.${test_case} PROPERTIES
-    TIMEOUT 90
+    TIMEOUT 600   # a hang guard above the harness's own 120 s waits, not a speed limit
     ENVIRONMENT "ARCHES_BUILD_DIR=${CMAKE_BINARY_DIR};ARCHES_GENERATOR=$<TARGET_FILE:arches-generator>;ARCHES_ANALYZER=$<TARGET_FILE:arches-analyzer>;ARCHES_STORE=$<TARGET_FILE:arches-store>;PYTHONDONTWRITEBYTECODE=1")
 endforeach()

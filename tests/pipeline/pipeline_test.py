@@ -497,6 +497,108 @@ class ProtocolAbuse(PipelineTest):
         self.assertRegex(summary, r"inconsistent=1\b")     # reopening the complete analysis
 
 
+def non_loopback_ipv4():
+    """An IPv4 address of this host that other hosts could reach (None if it has none)."""
+    import socket
+    try:
+        with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+            s.connect(("10.255.255.255", 9))  # chooses a route; sends nothing
+            address = s.getsockname()[0]
+    except OSError:
+        address = socket.gethostbyname(socket.gethostname())
+    return None if address.startswith("127.") else address
+
+
+def free_tcp_port(address):
+    import socket
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
+        s.bind((address, 0))
+        return s.getsockname()[1]
+
+
+class Curve(PipelineTest):
+    """CURVE on a non-loopback address, as across hosts: the pipeline runs authenticated, and a
+    plain-text peer, a peer with an unlisted key and a peer holding the wrong server key are
+    refused, counted and logged, and nothing they send is stored."""
+
+    def test_authenticated_pipeline_refuses_strangers(self):
+        import zmq
+        from arches.v1 import pipeline_pb2
+        p = self.p
+        address = non_loopback_ipv4()
+        if address is None:
+            self.skipTest("this host has no non-loopback IPv4 address")
+        results, control, work = (f"tcp://{address}:{free_tcp_port(address)}" for _ in range(3))
+        keys, strangers = os.path.join(p.dir, "keys"), os.path.join(p.dir, "strangers")
+        for directory, names in ((keys, ["store", "generator", "analyzer"]), (strangers, ["intruder"])):
+            subprocess.run([p.store, "keygen", "--dir", directory, *names], check=True, stdout=subprocess.DEVNULL)
+        key = lambda name: os.path.join(keys, name)  # noqa: E731
+
+        # Beyond loopback, no keys means no service unless --plaintext says so.
+        refused = subprocess.run([p.store, "serve", "--db", p.db, "--results", results, "--control", control],
+                                 capture_output=True, text=True, timeout=60)
+        self.assertEqual(refused.returncode, 2, refused.stderr)
+        self.assertIn("--curve-key", refused.stderr)
+        self.assertEqual(len(refused.stderr.strip().splitlines()), 1, refused.stderr)
+
+        store = p.spawn("store", [p.store, "serve", "--db", p.db, "--results", results, "--control", control,
+                                  "--batch-ms", "50", "--curve-key", key("store.key"), "--curve-allow", keys])
+        worker = p.spawn("w1", [p.analyzer, "worker", "--name", "w1", "--input", work, "--results", results,
+                                "--curve-key", key("analyzer.key"), "--store-key", key("store.pub"),
+                                "--producer-key", key("generator.pub")])
+        generator = p.spawn("generator", [p.generator, "sequential", "--n", "100", "--lx", "4", "--ly", "4",
+                                          "--seed", "5", "-o", os.path.join(p.dir, "g.pb"), "--stream", work,
+                                          "--store-control", control, "--curve-key", key("generator.key"),
+                                          "--curve-allow", key("analyzer.pub"), "--store-key", key("store.pub")])
+        self.assertEqual(p.wait(generator, timeout=120), 0, p.read_log("generator"))
+        self.assertEqual(p.query("SELECT COUNT(*) FROM analyses WHERE completed_at IS NOT NULL"), [(1,)])
+
+        def forged_result():
+            r = pipeline_pb2.AnalysedResult(stream_id="forged", item=0, worker="forger")
+            r.configuration = p.query("SELECT raw FROM configurations LIMIT 1")[0][0]
+            return pipeline_pb2.Envelope(protocol_version=1, result=r).SerializeToString()
+
+        def public_key(path):
+            with open(path) as f:
+                return next(line.split("=", 1)[1].strip() for line in f if line.startswith("public"))
+
+        with open(os.path.join(strangers, "intruder.key")) as f:
+            secret = next(line.split("=", 1)[1].strip() for line in f if line.startswith("secret"))
+        intruder = (public_key(os.path.join(strangers, "intruder.pub")).encode(), secret.encode())
+        ctx = zmq.Context()
+        self.addCleanup(ctx.destroy, 0)  # never block the interpreter's exit on a frame in flight
+        plain = ctx.socket(zmq.PUSH)     # no CURVE at all, on results
+        unlisted = ctx.socket(zmq.PUSH)  # CURVE with the store's key, but a client key not on the list
+        misled = ctx.socket(zmq.PUSH)    # CURVE with a wrong server key, on control
+        for sock, server_key in ((unlisted, public_key(key("store.pub"))), (misled, intruder[0].decode())):
+            sock.curve_publickey, sock.curve_secretkey = intruder
+            sock.curve_serverkey = server_key.encode()
+        for sock, endpoint in ((plain, results), (unlisted, results), (misled, control)):
+            sock.connect(endpoint)
+            try:
+                sock.send(forged_result(), zmq.NOBLOCK)
+            except zmq.Again:
+                pass  # no handshake completed: the frame never leaves, which is the point
+        p.wait_for(lambda: "rejected unauthenticated on results" in p.read_log("store")
+                   and "plain-text client" in p.read_log("store")
+                   and "does not decrypt" in p.read_log("store"), what="three strangers refused")
+        for sock in (plain, unlisted, misled):
+            sock.close(linger=0)
+
+        self.assertIsNone(store.poll(), "store still running")
+        self.assertEqual(p.query("SELECT COUNT(*) FROM configuration_results"), [(1,)])
+        self.assertEqual(p.query("SELECT COUNT(*) FROM configuration_results WHERE worker = 'forger'"), [(0,)])
+        self.assertEqual(p.query("SELECT COUNT(*) FROM analyses WHERE stream_id = 'forged'"), [(0,)])
+        self.assertEqual(p.stop(store), 0)
+        self.assertEqual(p.stop(worker), 0)
+        log = p.read_log("store")
+        self.assertIn("CURVE (3 client keys)", log)
+        summary = [line for line in log.splitlines() if "[store] stopped" in line][-1]
+        self.assertRegex(summary, r"unauthenticated=[1-9]")
+        self.assertRegex(summary, r"handshake=[2-9]|handshake=\d\d")
+        self.assertIn("admitted client", p.read_log("generator"))
+
+
 class Errors(PipelineTest):
     """Errors are one line on stderr with a documented exit code; replay honours --timeout."""
 

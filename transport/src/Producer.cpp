@@ -22,8 +22,8 @@ Producer::Producer(zmq::context_t& context, ProducerOptions options)
   // Control messages are tiny and re-sent on a timer, so a deep queue only delays them.
   control_.set(zmq::sockopt::sndhwm, 64);
   control_.set(zmq::sockopt::rcvhwm, 64);
-  bindSocket(work_, options_.work_endpoint);
-  connectSocket(control_, options_.control_endpoint);
+  work_admission_ = bindSocket(context, work_, options_.work_endpoint, options_.security, "work", rejections_);
+  connectSocket(control_, options_.control_endpoint, options_.security, options_.security.store_key, "--store-key");
   next_item_ = options_.first_item;
   sendStartOrHeartbeat();
 }

@@ -3,8 +3,6 @@
 
 #include <limits>
 
-#include <spdlog/spdlog.h>
-
 #include "arches/transport/Endpoints.h"
 
 namespace arches::transport {
@@ -26,10 +24,8 @@ zmq::socket_t makeSocket(zmq::context_t& context, zmq::socket_type type, const S
   return socket;
 }
 
-void bindSocket(zmq::socket_t& socket, const std::string& endpoint) {
+void bindPlain(zmq::socket_t& socket, const std::string& endpoint) {
   checkEndpointSyntax(endpoint);
-  if (!isLoopback(endpoint))
-    spdlog::warn("[transport] binding {} which is reachable from other hosts", endpoint);
   try {
     socket.bind(endpoint);
   } catch (const zmq::error_t& e) {
@@ -37,7 +33,7 @@ void bindSocket(zmq::socket_t& socket, const std::string& endpoint) {
   }
 }
 
-void connectSocket(zmq::socket_t& socket, const std::string& endpoint) {
+void connectPlain(zmq::socket_t& socket, const std::string& endpoint) {
   checkEndpointSyntax(endpoint);
   try {
     socket.connect(endpoint);

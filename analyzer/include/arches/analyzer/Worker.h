@@ -13,6 +13,7 @@
 
 #include "arches/transport/Endpoints.h"
 #include "arches/transport/Rejections.h"
+#include "arches/transport/Security.h"
 #include "arches/transport/Sockets.h"
 
 namespace arches::analyzer {
@@ -24,6 +25,9 @@ struct WorkerOptions {
   // Tiny queues: a worker should not hoard items another worker could take, and a killed
   // worker should lose few.
   transport::SocketOptions sockets{4, 2};
+  // CURVE client of the producers (security.producer_keys: one for all inputs or one each) and
+  // of the store (security.store_key).
+  transport::Security security;
   std::uint64_t max_items = 0;                 // exit after this many items (0: no limit)
   std::chrono::milliseconds idle_exit{0};      // exit after this long without work (0: never)
   std::chrono::milliseconds stats_interval{10000};

@@ -19,6 +19,7 @@
 #include "arches/store/StreamTracker.h"
 #include "arches/transport/Endpoints.h"
 #include "arches/transport/Rejections.h"
+#include "arches/transport/Security.h"
 #include "arches/transport/Sockets.h"
 #include "arches/v1/pipeline.pb.h"
 
@@ -29,6 +30,7 @@ struct StoreOptions {
   std::string result_endpoint = transport::kDefaultResultEndpoint;
   std::string control_endpoint = transport::kDefaultControlEndpoint;
   transport::SocketOptions sockets{16, 64};
+  transport::Security security;  // CURVE server on both sockets when security.own is set
   std::size_t batch_max_items = 64;
   std::chrono::milliseconds batch_max_age{250};
   std::chrono::milliseconds resend_after{2000};  // quiet time before asking for missing items
@@ -91,9 +93,11 @@ class StoreService {
   StoreOptions options_;
   Database db_;
   SqliteWriter writer_;
+  // Before the sockets: the ZAP handler records refusals here until the sockets have closed.
+  transport::Rejections rejections_{"store"};
+  std::vector<std::unique_ptr<transport::Admission>> admissions_;
   zmq::socket_t results_;
   zmq::socket_t control_;
-  transport::Rejections rejections_{"store"};
   std::map<std::string, std::unique_ptr<StreamTracker>> streams_;
   std::vector<Pending> pending_;
   // Results whose stream has not started yet (a worker can be faster than the StreamStart):

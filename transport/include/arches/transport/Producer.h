@@ -18,6 +18,7 @@
 
 #include "arches/transport/Endpoints.h"
 #include "arches/transport/Rejections.h"
+#include "arches/transport/Security.h"
 #include "arches/transport/Sockets.h"
 #include "arches/v1/pipeline.pb.h"
 
@@ -42,6 +43,7 @@ struct ProducerOptions {
   std::string producer_name;
   std::string description;
   SocketOptions sockets;
+  Security security;  // CURVE server for workers, client of the store (security.store_key)
   std::chrono::milliseconds heartbeat{1000};
   // How long finish() waits for the store to confirm the stream (0: forever). After a
   // shutdown signal it waits at most shutdown_grace.
@@ -113,9 +115,12 @@ class Producer {
   zmq::message_t workFrame(std::uint64_t item, const std::string& bytes) const;
 
   ProducerOptions options_;
+  // Declared before the sockets: the ZAP handler records into rejections_ until the work socket
+  // has closed, and the admission must outlive the socket it guards.
+  Rejections rejections_{"producer"};
+  std::unique_ptr<Admission> work_admission_;
   zmq::socket_t work_;
   zmq::socket_t control_;
-  Rejections rejections_{"producer"};
   std::map<std::uint64_t, std::string> retained_;  // item -> configuration bytes, until stored
   std::map<std::uint64_t, bool> resend_queue_;
   std::uint64_t next_item_ = 0;
@@ -125,7 +130,7 @@ class Producer {
   bool backfilled_ = false;  // the gap below first_item has been queued (once, at the first answer)
   std::uint64_t analysis_id_ = 0;
   bool acknowledged_ = false;
-  bool no_worker_ = false;      // send() gave up waiting for a worker   // the store has answered at least once
+  bool no_worker_ = false;      // send() gave up waiting for a worker
   bool ending_ = false;
   bool complete_ = false;
   std::chrono::steady_clock::time_point last_control_{};

@@ -32,9 +32,10 @@ struct EndpointError : std::runtime_error {
 
 zmq::socket_t makeSocket(zmq::context_t& context, zmq::socket_type type, const SocketOptions& options);
 
-// Bind/connect with the endpoint named in the error; bind warns (spdlog) off loopback.
-void bindSocket(zmq::socket_t& socket, const std::string& endpoint);
-void connectSocket(zmq::socket_t& socket, const std::string& endpoint);
+// Bind/connect with the endpoint named in the error, no authentication: for tests and tools
+// on loopback. Services bind and connect through Security.h, which applies CURVE.
+void bindPlain(zmq::socket_t& socket, const std::string& endpoint);
+void connectPlain(zmq::socket_t& socket, const std::string& endpoint);
 
 // A zmq error raised because a signal interrupted a blocking call.
 inline bool isInterrupted(const zmq::error_t& error) { return error.num() == EINTR; }
