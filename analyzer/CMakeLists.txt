@@ -6,7 +6,8 @@ add_library(arches_analyzer STATIC
   src/MainAxis.cpp
   src/BridgeDescriptors.cpp
   src/ConfigurationStatistics.cpp
-  src/Analyzer.cpp)
+  src/Analyzer.cpp
+  src/BridgeTracker.cpp)
 target_include_directories(arches_analyzer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(arches_analyzer PUBLIC arches_schema Eigen3::Eigen PRIVATE arches_warnings)
 
