@@ -1,6 +1,8 @@
 # arches_store: the SQLite store (schema, writer, stream tracking, replay selection, exports)
-# and its service loop; arches-store is the executable (serve, replay, export, summary).
+# bridge tracking through time and its service loop; arches-store is the executable (serve, replay,
+# export, summary, track, keygen).
 add_library(arches_store STATIC
+  src/BridgeTracking.cpp
   src/Exporter.cpp
   src/ReplaySelection.cpp
   src/ResultCheck.cpp
@@ -12,7 +14,7 @@ add_library(arches_store STATIC
   src/StreamTracker.cpp)
 target_include_directories(arches_store PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(arches_store
-  PUBLIC arches_schema arches_transport
+  PUBLIC arches_schema arches_transport arches_analyzer
   PRIVATE SQLite::SQLite3 spdlog::spdlog arches_warnings)
 
 add_executable(arches-store main.cpp)

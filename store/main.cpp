@@ -13,7 +13,9 @@
 #include "arches/schema/ConfigurationIO.h"
 #include "arches/schema/ConfigurationValidator.h"
 #include "arches/store/Exporter.h"
+#include "arches/store/BridgeTracking.h"
 #include "arches/store/ReplaySelection.h"
+#include "arches/store/Schema.h"
 #include "arches/store/StoreService.h"
 #include "arches/store/StoreSummary.h"
 #include "arches/transport/Producer.h"
@@ -103,6 +105,34 @@ struct FeedArgs {
   transport::SecurityFiles security;
   double timeout_s = 600;
 };
+
+int track(const std::string& db_path, const std::string& run, store::TrackingRequest& request) {
+  if (!run.empty()) request.run_id = run;
+  (void)analyzer::BridgeTracker(request.rule);  // a bad rule is a usage error, before any write
+  store::Database db(db_path);
+  store::migrate(db);
+  const auto start = std::chrono::steady_clock::now();
+  const auto summaries = store::trackAnalysis(db, request);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  for (const auto& s : summaries) {
+    std::cout << "tracking " << s.tracking_id << ": analysis " << request.analysis_id << " run " << s.run_id << ", "
+              << s.frames << " frames, " << s.tracks << " tracks, " << s.events << " events";
+    if (s.existed) {
+      std::cout << " (tracked before; nothing written)\n";
+      continue;
+    }
+    std::cout << " (";
+    bool first = true;
+    for (const auto& [kind, n] : s.events_by_kind) {
+      std::cout << (first ? "" : " ") << kind << "=" << n;
+      first = false;
+    }
+    std::cout << ")\n";
+  }
+  spdlog::info("[track] {} run(s) in {:.2f} s (min size {}, threshold {})", summaries.size(), seconds,
+               request.rule.min_size, request.rule.threshold);
+  return 0;
+}
 
 struct KeygenArgs {
   std::string dir = "keys";
@@ -213,6 +243,11 @@ int main(int argc, char** argv) {
                       "let a producer session extend a complete analysis with more items (a finished run resumed with more cycles)");
   transport::SecurityFiles serve_security;
   transport::addSecurityOptions(*serve_cmd, serve_security, transport::kBinds);
+  bool serve_track = false;
+  analyzer::TrackerOptions serve_rule;
+  serve_cmd->add_flag("--track", serve_track, "follow the bridges of each analysis that completes (as `track` does)");
+  serve_cmd->add_option("--track-min-size", serve_rule.min_size, "with --track: smallest bridge tracked")->capture_default_str();
+  serve_cmd->add_option("--track-threshold", serve_rule.threshold, "with --track: Jaccard overlap that continues a track")->capture_default_str();
 
   ReplayArgs replay_args;
   // Replays bind their own port so they can run beside a live generator on the default one.
@@ -252,6 +287,16 @@ int main(int argc, char** argv) {
   feed_cmd->add_option("--timeout", feed_args.timeout_s, "seconds to wait for a worker to take each configuration, and for the store to confirm the stream")->capture_default_str();
   transport::addSecurityOptions(*feed_cmd, feed_args.security, transport::kBinds | transport::kStoreClient);
 
+  store::TrackingRequest track_args;
+  std::string track_db = "data/arches.db", track_run;
+  auto* track_cmd = app.add_subcommand("track", "follow bridges through a run's stored configurations: bridge_tracks, bridge_events");
+  track_cmd->add_option("--db", track_db, "SQLite database file")->capture_default_str();
+  track_cmd->add_option("--analysis", track_args.analysis_id, "analysis id")->required();
+  track_cmd->add_option("--run", track_run, "only this run (default: every run of the analysis)");
+  track_cmd->add_option("--min-size", track_args.rule.min_size, "smallest bridge tracked (spheres)")->capture_default_str();
+  track_cmd->add_option("--threshold", track_args.rule.threshold, "Jaccard overlap |A∩B|/|A∪B| that continues a track, in (0, 1]")->capture_default_str();
+  track_cmd->add_flag("--partial", track_args.allow_incomplete, "track an analysis that is not complete yet (what is stored)");
+
   KeygenArgs keygen_args;
   auto* keygen_cmd = app.add_subcommand("keygen", "make CURVE key pairs: NAME.key (secret, mode 600) and NAME.pub per name");
   keygen_cmd->add_option("names", keygen_args.names, "one key pair per name, e.g. store generator analyzer")->required();
@@ -275,6 +320,10 @@ int main(int argc, char** argv) {
       serve_options.resend_after = std::chrono::milliseconds(resend_ms);
       serve_options.quarantine_age = std::chrono::milliseconds(quarantine_ms);
       serve_options.security = transport::loadSecurity(serve_security);
+      if (serve_track) {
+        (void)analyzer::BridgeTracker(serve_rule);  // refuse a bad rule before serving
+        serve_options.track = serve_rule;
+      }
       return serve(std::move(serve_options));
     }
     if (*replay_cmd) {
@@ -283,13 +332,14 @@ int main(int argc, char** argv) {
     }
     if (*feed_cmd) return feed(feed_args);
     if (*keygen_cmd) return keygen(keygen_args);
+    if (*track_cmd) return track(track_db, track_run, track_args);
     if (*export_cmd) return exportConfiguration(export_args);
     if (*summary_cmd) {
       store::Database db(summary_db, store::Database::Mode::ReadOnly);
       store::printSummary(std::cout, db, summary_run.empty() ? std::nullopt : std::optional<std::string>(summary_run));
       return 0;
     }
-  } catch (const transport::SecurityError& e) {
+  } catch (const std::invalid_argument& e) {  // bad keys, security settings, tracking rule, request list
     spdlog::error("[arches-store] {}", e.what());
     return kExitUsage;
   } catch (const std::exception& e) {

@@ -27,6 +27,7 @@ struct ShakingCommand {
   CLI::App* app = nullptr;
   ShakingParameters params;
   std::string base = "rsa", preset, output, csv, checkpoint, delta = "0.5";
+  std::vector<std::string> windows;
   CLI::Option* amplitude_option = nullptr;
   CLI::Option* sweeps_option = nullptr;
   CLI::Option* delta_option = nullptr;
@@ -50,6 +51,9 @@ ShakingCommand* addShakingCommand(CLI::App& app) {
   s->add_option("--cycles", p.cycles, "cycles after equilibration")->capture_default_str();
   s->add_option("--sample-every", p.sample_every, "emit a configuration every this many cycles after equilibration")
       ->capture_default_str()->check(CLI::PositiveNumber);
+  s->add_option("--window", c.windows,
+                "also sample every cycle FIRST..LAST, or every K-th (FIRST:LAST[:K], absolute cycles; repeat), e.g. to track bridges")
+      ->type_name("A:B[:K]");
   s->add_option("--seed", p.initial.seed, "PRNG seed (same seed and parameters, same bytes)")->capture_default_str();
   s->add_option("--output,-o", c.output, "length-delimited Configuration output file")->required();
   s->add_option("--csv", c.csv, "per-cycle CSV (default: <output>.cycles.csv)");
@@ -107,6 +111,7 @@ int runShakingCommand(ShakingCommand* command) {
       if (c.amplitude_option->count() > 0) p.amplitude = amplitude;
       if (c.sweeps_option->count() > 0) p.compression.sweeps = sweeps;
     }
+    for (const std::string& w : c.windows) p.windows.push_back(parseSampleWindow(w));
     validate(p);
     if (c.csv.empty()) c.csv = c.output + ".cycles.csv";
     if (c.resume && c.checkpoint.empty()) throw InvalidGeometry("--resume needs --checkpoint");

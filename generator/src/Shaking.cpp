@@ -67,6 +67,10 @@ void validate(const ShakingParameters& p) {
   validate(p.compression);
   validate(p.settle);
   if (p.sample_every == 0) throw InvalidGeometry("sampling interval 0 must be positive");
+  for (const SampleWindow& w : p.windows)
+    if (w.first == 0 || w.last < w.first || w.every == 0)
+      throw InvalidGeometry("sampling window " + std::to_string(w.first) + ":" + std::to_string(w.last) + ":" +
+                            std::to_string(w.every) + " needs 1 <= first <= last and every >= 1");
   if (!(p.bulk_bottom >= 0 && p.bulk_top >= 0))
     throw InvalidGeometry("bulk slab margins " + text(p.bulk_bottom) + ", " + text(p.bulk_top) + " σ must not be negative");
 }
@@ -125,6 +129,18 @@ std::map<std::string, std::string> describe(const ShakingParameters& p) {
   m["equilibrate"] = std::to_string(p.equilibrate);
   m["cycles"] = std::to_string(p.cycles);
   m["sample_every"] = std::to_string(p.sample_every);
+  if (!p.windows.empty()) {  // absent without windows, so earlier checkpoints still match
+    std::string w;
+    for (const SampleWindow& s : p.windows) {
+      if (!w.empty()) w += ',';
+      w += std::to_string(s.first);
+      w += ':';
+      w += std::to_string(s.last);
+      w += ':';
+      w += std::to_string(s.every);
+    }
+    m["sample_windows"] = w;
+  }
   m["bulk_bottom"] = text(p.bulk_bottom);
   m["bulk_top"] = text(p.bulk_top);
   m["preset"] = p.preset.empty() ? "none" : p.preset;
@@ -231,7 +247,27 @@ ShakingState ShakingRun::state() const {
 }
 
 bool ShakingRun::isSampleCycle(std::uint64_t c) const {
-  return c > params_.equilibrate && c <= totalCycles() && (c - params_.equilibrate) % params_.sample_every == 0;
+  if (c <= params_.equilibrate || c > totalCycles()) return false;
+  if ((c - params_.equilibrate) % params_.sample_every == 0) return true;
+  for (const SampleWindow& w : params_.windows)
+    if (c >= w.first && c <= w.last && (c - w.first) % w.every == 0) return true;
+  return false;
+}
+
+SampleWindow parseSampleWindow(const std::string& text) {
+  SampleWindow w;
+  std::uint64_t* fields[] = {&w.first, &w.last, &w.every};
+  std::size_t field = 0, start = 0;
+  for (std::size_t i = 0; i <= text.size(); ++i) {
+    if (i < text.size() && text[i] != ':') continue;
+    const std::string part = text.substr(start, i - start);
+    if (field >= 3 || part.empty() || part.size() > 18 || part.find_first_not_of("0123456789") != std::string::npos)
+      throw InvalidGeometry("sampling window '" + text + "' must be FIRST:LAST or FIRST:LAST:EVERY (cycles)");
+    *fields[field++] = std::stoull(part);
+    start = i + 1;
+  }
+  if (field < 2) throw InvalidGeometry("sampling window '" + text + "' must be FIRST:LAST or FIRST:LAST:EVERY (cycles)");
+  return w;
 }
 
 CycleRecord ShakingRun::runCycle(CycleTiming* timing, const TurnObserver& observer) {

@@ -135,6 +135,69 @@ ALTER TABLE bridges ADD COLUMN sharpness_sum REAL;  -- max |(r_i - r_j).u| / sqr
 UPDATE bridges SET inertia_sum = size * inertia, sharpness_sum = sharpness / sqrt(size)
 WHERE inertia IS NOT NULL OR sharpness IS NOT NULL;
 )SQL"},
+      // Bridges followed through a run (arches-store track; serve --track at completion). One
+      // tracking per (analysis, run, rule); its rows are written in one transaction, so a
+      // tracking is there whole or not at all, and the keys make a second write impossible.
+      {4, "bridge tracks and events through time", R"SQL(
+CREATE TABLE trackings (
+  tracking_id    INTEGER PRIMARY KEY,
+  analysis_id    INTEGER NOT NULL REFERENCES analyses(analysis_id),
+  run_id         TEXT NOT NULL REFERENCES runs(run_id),
+  min_size       INTEGER NOT NULL,         -- bridges of fewer spheres are not tracked
+  threshold      REAL NOT NULL,            -- Jaccard overlap needed to continue a track
+  frames         INTEGER NOT NULL,
+  first_cycle    INTEGER,
+  last_cycle     INTEGER,
+  tracks         INTEGER NOT NULL,
+  events         INTEGER NOT NULL,
+  created_at     TEXT NOT NULL,
+  UNIQUE (analysis_id, run_id, min_size, threshold)
+);
+CREATE TABLE bridge_tracks (
+  tracking_id  INTEGER NOT NULL REFERENCES trackings(tracking_id),
+  track_id     INTEGER NOT NULL,
+  born_by      TEXT NOT NULL,              -- start (in the first frame), birth, split, merge
+  ended_by     TEXT NOT NULL,              -- end (in the last frame), death, merge
+  born_cycle   INTEGER NOT NULL,           -- first frame with it
+  last_cycle   INTEGER NOT NULL,           -- last frame with it
+  ended_cycle  INTEGER,                    -- first frame without it (NULL: still there at the end)
+  frames       INTEGER NOT NULL,
+  first_size   INTEGER NOT NULL,
+  last_size    INTEGER NOT NULL,
+  max_size     INTEGER NOT NULL,
+  PRIMARY KEY (tracking_id, track_id)
+) WITHOUT ROWID;
+CREATE TABLE bridge_track_frames (
+  tracking_id  INTEGER NOT NULL REFERENCES trackings(tracking_id),
+  config_id    INTEGER NOT NULL REFERENCES configurations(config_id),
+  label        INTEGER NOT NULL,           -- bridges.label in the tracked analysis
+  track_id     INTEGER NOT NULL,
+  PRIMARY KEY (tracking_id, config_id, label)
+) WITHOUT ROWID;
+CREATE INDEX bridge_track_frames_by_track ON bridge_track_frames(tracking_id, track_id, config_id);
+CREATE TABLE bridge_events (
+  tracking_id    INTEGER NOT NULL REFERENCES trackings(tracking_id),
+  config_id      INTEGER NOT NULL REFERENCES configurations(config_id),  -- frame where it is first seen
+  cycle          INTEGER NOT NULL,
+  kind           TEXT NOT NULL,            -- birth death survive grow shrink exchange merge split
+  track_id       INTEGER NOT NULL,
+  other_track_id INTEGER,                  -- merge: the track joined; split: the parent
+  size_before    INTEGER NOT NULL,
+  size_after     INTEGER NOT NULL,
+  jaccard        REAL,
+  PRIMARY KEY (tracking_id, config_id, track_id)
+) WITHOUT ROWID;
+CREATE VIEW tracked_bridges AS
+  SELECT f.tracking_id, k.analysis_id, k.run_id, c.sequence, c.cycle, f.track_id, f.label,
+         c.cycle - t.born_cycle AS age, t.born_by, t.ended_by, t.born_cycle, t.ended_cycle,
+         b.size, b.theta, b.inertia, b.inertia_sum, b.com_x, b.com_y, b.com_z, b.base_count,
+         b.wraps, b.axis_defined
+  FROM bridge_track_frames f
+  JOIN trackings k ON k.tracking_id = f.tracking_id
+  JOIN bridge_tracks t ON t.tracking_id = f.tracking_id AND t.track_id = f.track_id
+  JOIN configurations c ON c.config_id = f.config_id
+  JOIN bridges b ON b.analysis_id = k.analysis_id AND b.config_id = f.config_id AND b.label = f.label;
+)SQL"},
   };
   return list;
 }

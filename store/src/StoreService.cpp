@@ -6,6 +6,7 @@
 #include <spdlog/spdlog.h>
 #include <zmq_addon.hpp>
 
+#include "arches/store/BridgeTracking.h"
 #include "arches/store/ResultCheck.h"
 #include "arches/store/Schema.h"
 #include "arches/transport/Envelope.h"
@@ -318,6 +319,7 @@ void StoreService::completeIfDone(const std::string& stream_id, StreamTracker& t
     t.completion_recorded = true;
     spdlog::info("[store] stream {} complete: analysis {} holds {} configurations", stream_id, t.analysisId(),
                  t.stored());
+    if (options_.track) to_track_.push_back(t.analysisId());
   }
   // Counted once per process, also when it was already complete before a restart.
   completed_.insert(stream_id);
@@ -400,6 +402,23 @@ void StoreService::checkStreams() {
   }
 }
 
+void StoreService::trackCompleted() {
+  for (const std::int64_t analysis : to_track_) {
+    try {
+      TrackingRequest request;
+      request.analysis_id = analysis;
+      request.rule = *options_.track;
+      for (const TrackingSummary& s : trackAnalysis(db_, request))
+        spdlog::info("[store] analysis {} run {}: tracking {}, {} frames, {} tracks, {} events", analysis, s.run_id,
+                     s.tracking_id, s.frames, s.tracks, s.events);
+    } catch (const std::exception& e) {
+      // The results are stored whatever happens here; `arches-store track` can redo it.
+      spdlog::warn("[store] tracking analysis {} failed: {}", analysis, e.what());
+    }
+  }
+  to_track_.clear();
+}
+
 StoreStats StoreService::run() {
   auto last_check = Clock::now();
   auto last_stats = Clock::now();
@@ -428,6 +447,7 @@ StoreStats StoreService::run() {
       checkStreams();
       last_check = now;
     }
+    trackCompleted();
     if (options_.stats_interval.count() > 0 && now - last_stats >= options_.stats_interval) {
       spdlog::info("[store] {} stored, {} duplicates, rejected: {}", stats_.stored, stats_.duplicates,
                    rejections_.summary());
@@ -440,6 +460,7 @@ StoreStats StoreService::run() {
     }
   }
   flush();
+  trackCompleted();
   if (!quarantine_.empty())
     spdlog::warn("[store] {} results of streams never started (or beyond their declared end) not stored", quarantine_.size());
   stats_.rejected = rejections_.total();

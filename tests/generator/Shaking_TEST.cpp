@@ -148,6 +148,46 @@ TEST(Shaking, SameSeedSameBytesOtherSeedOtherBytes) {
   EXPECT_NE(bytesOf(c.configuration()), bytesOf(d.configuration()));
 }
 
+TEST(Shaking, SamplingWindowsAddSamplesWithoutChangingTheTrajectory) {
+  ShakingParameters sparse = smallRun();
+  sparse.cycles = 5;
+  sparse.sample_every = 5;
+  ShakingParameters dense = sparse;
+  dense.windows = {parseSampleWindow("2:4"), parseSampleWindow("1:5:4")};
+  ShakingRun a(sparse), b(dense);
+  const Collected ca = runAll(a), cb = runAll(b);
+  ASSERT_EQ(ca.configurations.size(), 1u);    // cycle 5
+  ASSERT_EQ(cb.configurations.size(), 5u);    // 1 (window 2), 2, 3, 4 (window 1), 5
+  // Every cycle's φ, counts and energy agree; only the last column (sampled or not) differs.
+  auto withoutSampledColumn = [](const std::string& csv) {
+    std::string out;
+    std::istringstream lines(csv);
+    for (std::string line; std::getline(lines, line);) out += line.substr(0, line.rfind(',')) + "\n";
+    return out;
+  };
+  EXPECT_EQ(withoutSampledColumn(ca.csv), withoutSampledColumn(cb.csv));
+  EXPECT_NE(ca.csv, cb.csv);
+  // The common sample: same positions and supports, bit for bit (only the sequence differs).
+  ShakingRun c(sparse), d(dense);
+  arches::v1::Configuration at5_sparse, at5_dense;
+  for (ShakingRun* run : {&c, &d})
+    while (!run->finished())
+      if (run->runCycle().sampled)
+        run->emit([&](const arches::v1::Configuration& x) {
+          if (x.cycle() == 5) (run == &c ? at5_sparse : at5_dense) = x;
+        });
+  ASSERT_EQ(at5_dense.cycle(), 5u);
+  ASSERT_EQ(at5_sparse.positions_size(), at5_dense.positions_size());
+  for (int k = 0; k < at5_sparse.positions_size(); ++k) ASSERT_EQ(at5_sparse.positions(k), at5_dense.positions(k)) << k;
+  ASSERT_EQ(at5_sparse.supports_size(), at5_dense.supports_size());
+  for (int k = 0; k < at5_sparse.supports_size(); ++k) ASSERT_EQ(at5_sparse.supports(k), at5_dense.supports(k)) << k;
+  EXPECT_THROW(parseSampleWindow("5"), InvalidGeometry);
+  EXPECT_THROW(parseSampleWindow("5:x"), InvalidGeometry);
+  ShakingParameters bad = sparse;
+  bad.windows = {parseSampleWindow("4:2")};
+  EXPECT_THROW(validate(bad), InvalidGeometry);
+}
+
 TEST(Shaking, ResumedRunIsIdenticalToUninterruptedRun) {
   ShakingParameters p = smallRun();
   ShakingRun whole(p);

@@ -21,6 +21,17 @@
 
 namespace arches::generator {
 
+// Extra samples: every `every`-th cycle from `first` to `last` (absolute cycle numbers, as in the
+// `cycle` of a configuration), e.g. to follow bridges through consecutive cycles. Sampling only
+// emits: each cycle's random streams come from (seed, cycle), so the trajectory is the same.
+struct SampleWindow {
+  std::uint64_t first = 0;
+  std::uint64_t last = 0;
+  std::uint64_t every = 1;
+};
+// "A:B" or "A:B:K"; throws InvalidGeometry naming the text.
+SampleWindow parseSampleWindow(const std::string& text);
+
 struct ShakingParameters {
   // The starting deposit: n, box, σ, base, contact tolerance and segment cap (also used by the
   // shaking drop and roll), and the run's seed.
@@ -33,6 +44,7 @@ struct ShakingParameters {
   std::uint64_t equilibrate = 0;      // cycles run before sampling starts
   std::uint64_t cycles = 0;           // cycles run after that
   std::uint64_t sample_every = 100;   // a configuration is emitted every this many of those
+  std::vector<SampleWindow> windows;  // and at every cycle these select (after equilibration)
   // Bulk slab for the per-cycle φ: from this far above the floor to this far below the top
   // sphere centre (σ), the same slab as the sequential deposit's bulk φ.
   double bulk_bottom = 6;

@@ -8,12 +8,14 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
 
 #include <zmq.hpp>
 
+#include "arches/analyzer/BridgeTracker.h"
 #include "arches/store/Sqlite.h"
 #include "arches/store/SqliteWriter.h"
 #include "arches/store/StreamTracker.h"
@@ -47,6 +49,9 @@ struct StoreOptions {
   // A complete analysis is final; with this, a producer session (StreamStart, then StreamEnd from
   // the same peer) may extend it with more items (a finished run resumed with more cycles).
   bool allow_extension = false;
+  // Follow the bridges of each analysis that completes in this process (bridge_tracks,
+  // bridge_events), once its producer has heard "complete".
+  std::optional<analyzer::TrackerOptions> track;
 };
 
 struct StoreStats {
@@ -89,6 +94,7 @@ class StoreService {
   std::size_t openStreams() const;
   void admitQuarantined(const std::string& stream_id);
   void expireQuarantine();
+  void trackCompleted();
 
   StoreOptions options_;
   Database db_;
@@ -109,6 +115,7 @@ class StoreService {
   std::vector<Quarantined> quarantine_;
   StreamTracker::Clock::time_point batch_started_{};
   std::set<std::string> completed_;
+  std::vector<std::int64_t> to_track_;  // analyses completed here, waiting for their tracking
   StoreStats stats_;
 };
 
