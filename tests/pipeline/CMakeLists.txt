@@ -10,6 +10,7 @@ foreach(test_case
     Failures.test_analyzer_sigkill_mid_run
     Failures.test_store_sigkill_and_restart
     Replay.test_replay_twice
+    Tracking.test_tracks_in_the_pipeline_replays_and_a_still_deposit
     Shutdown.test_sigterm_flushes_what_was_received
     Resume.test_stopped_killed_resumed_and_extended_run_loses_nothing
     BadInput.test_bad_input_on_every_socket

@@ -231,6 +231,86 @@ class Replay(PipelineTest):
         p.stop(store)
 
 
+class Tracking(PipelineTest):
+    """Bridges followed through time in the pipeline: `serve --track` tracks each analysis as it
+    completes, two replays of the run give identical tables, tracking again writes nothing, and
+    the spheres of an unchanging sequential deposit all survive."""
+
+    def test_tracks_in_the_pipeline_replays_and_a_still_deposit(self):
+        p = self.p
+        shaken = p.generate_shaken(os.path.join(p.dir, "s.pb"), seed=7, cycles=6)  # every cycle sampled
+        store = p.start_store("--track")
+        work, again = p.endpoint("work"), p.endpoint("replay")
+        p.start_worker("w1", work, again)
+        self.assertEqual(p.wait(p.feed([shaken], work, "shaken")), 0, p.read_log("feed"))
+        for k in (1, 2):
+            proc = p.replay(again, "--run", read_delimited(shaken)[0].run_id, name=f"replay{k}")
+            self.assertEqual(p.wait(proc), 0, p.read_log(f"replay{k}"))
+        p.wait_for(lambda: p.query("SELECT COUNT(*) FROM trackings") == [(3,)], what="three trackings")
+
+        def tables(analysis):
+            key = "JOIN trackings k ON k.tracking_id = x.tracking_id JOIN configurations c ON c.config_id = x.config_id"
+            events = p.query(f"SELECT c.sequence, x.kind, x.track_id, x.other_track_id, x.size_before, x.size_after, "
+                             f"x.jaccard FROM bridge_events x {key} WHERE k.analysis_id = ? "
+                             "ORDER BY c.sequence, x.track_id", (analysis,))
+            frames = p.query(f"SELECT c.sequence, x.label, x.track_id FROM bridge_track_frames x {key} "
+                             "WHERE k.analysis_id = ? ORDER BY c.sequence, x.label", (analysis,))
+            tracks = p.query("SELECT t.track_id, born_by, ended_by, born_cycle, t.last_cycle, ended_cycle, t.frames, "
+                             "first_size, last_size, max_size FROM bridge_tracks t JOIN trackings k "
+                             "ON k.tracking_id = t.tracking_id WHERE k.analysis_id = ? ORDER BY t.track_id",
+                             (analysis,))
+            return events, frames, tracks
+
+        original = tables(1)
+        events, frames, tracks = original
+        self.assertEqual(p.query("SELECT frames FROM trackings WHERE analysis_id = 1"), [(6,)])
+        self.assertGreater(len(events), 0)
+        self.assertGreater(len(tracks), 0)
+        kinds = {row[1] for row in events}
+        self.assertTrue(kinds <= {"birth", "death", "survive", "grow", "shrink", "exchange", "merge", "split"}, kinds)
+        # Every tracked bridge row is a real bridge of at least two spheres, and every track's
+        # frames add up.
+        self.assertEqual(p.query("SELECT COUNT(*) FROM tracked_bridges WHERE analysis_id = 1"), [(len(frames),)])
+        self.assertEqual(p.query("SELECT MIN(size) FROM tracked_bridges WHERE analysis_id = 1")[0][0] >= 2, True)
+        self.assertEqual(sum(t[6] for t in tracks), len(frames))
+        for a in (2, 3):
+            self.assertEqual(tables(a), original, f"the replay's analysis {a} tracks identically")
+
+        # Asking again writes nothing.
+        again_out = subprocess.run([p.store, "track", "--db", p.db, "--analysis", "1"], capture_output=True,
+                                   text=True, timeout=120)
+        self.assertEqual(again_out.returncode, 0, again_out.stderr)
+        self.assertIn("tracked before", again_out.stdout)
+        self.assertEqual(tables(1), original)
+        bad = subprocess.run([p.store, "track", "--db", p.db, "--analysis", "1", "--threshold", "1.5"],
+                             capture_output=True, text=True, timeout=120)
+        self.assertEqual(bad.returncode, 2, bad.stderr)
+        missing = subprocess.run([p.store, "track", "--db", p.db, "--analysis", "99"], capture_output=True,
+                                 text=True, timeout=120)
+        self.assertEqual(missing.returncode, 1)
+        self.assertIn("no analysis 99", missing.stderr)
+
+        # A sequential deposit repeated unchanged: no sphere rests on a sphere that rests on it,
+        # so every bridge is one sphere and there is nothing of two or more to track; with
+        # --min-size 1 every sphere is a track that survives every frame.
+        still = os.path.join(p.dir, "still.pb")
+        deposit = read_delimited(p.generate_sequential(os.path.join(p.dir, "q.pb"), seed=2, n=150))
+        write_delimited(still, copies(deposit, 3, "still"))
+        self.assertEqual(p.wait(p.feed([still], work, "still", name="feed-still")), 0, p.read_log("feed-still"))
+        p.wait_for(lambda: p.query("SELECT COUNT(*) FROM trackings") == [(4,)], what="the still deposit tracked")
+        self.assertEqual(p.query("SELECT MAX(size) FROM bridges WHERE analysis_id = 4"), [(1,)])
+        self.assertEqual(p.query("SELECT tracks, events FROM trackings WHERE analysis_id = 4"), [(0, 0)])
+        singles = subprocess.run([p.store, "track", "--db", p.db, "--analysis", "4", "--min-size", "1"],
+                                 capture_output=True, text=True, timeout=120)
+        self.assertEqual(singles.returncode, 0, singles.stderr)
+        self.assertEqual(p.query("SELECT tracks, events FROM trackings WHERE analysis_id = 4 AND min_size = 1"),
+                         [(150, 300)])
+        self.assertEqual(p.query("SELECT kind, COUNT(*) FROM bridge_events e JOIN trackings k "
+                                 "ON k.tracking_id = e.tracking_id WHERE k.analysis_id = 4 GROUP BY kind"),
+                         [("survive", 300)])
+        p.stop(store)
+
+
 class Shutdown(PipelineTest):
     def test_sigterm_flushes_what_was_received(self):
         import zmq
