@@ -214,6 +214,5 @@ FrameAssignment BridgeTracker::add(const TrackedFrame& frame, std::vector<TrackE
   return assignment;
 }
 
-std::vector<Track> BridgeTracker::tracks() const { return tracks_; }
 
 }  // namespace arches::analyzer

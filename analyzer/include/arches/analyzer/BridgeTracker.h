@@ -80,7 +80,7 @@ class BridgeTracker {
   // std::invalid_argument on a sequence not above the last one or a sphere in two bridges.
   FrameAssignment add(const TrackedFrame& frame, std::vector<TrackEvent>& events);
   // Every track so far (those alive have ended_by "end").
-  std::vector<Track> tracks() const;
+  const std::vector<Track>& tracks() const { return tracks_; }
   const TrackerOptions& options() const { return options_; }
 
  private:
