@@ -276,6 +276,17 @@ class Tracking(PipelineTest):
         for a in (2, 3):
             self.assertEqual(tables(a), original, f"the replay's analysis {a} tracks identically")
 
+        # The summary script reads these tables and draws its five figures.
+        scripts = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts")
+        figures = os.path.join(p.dir, "figures")
+        summary = subprocess.run(["/usr/bin/python3", os.path.join(scripts, "tracking-summary.py"), "--db", p.db,
+                                  "--out", figures, "--taus", "3"], capture_output=True, text=True, timeout=300)
+        self.assertEqual(summary.returncode, 0, summary.stderr)
+        self.assertIn("mean lifetime", summary.stdout)
+        self.assertEqual(sorted(os.listdir(figures)),
+                         ["lifetimes.png", "long-lived-bridge.png", "reorientation-vs-compaction.png",
+                          "survival.png", "theta-vs-age.png"])
+
         # Asking again writes nothing.
         again_out = subprocess.run([p.store, "track", "--db", p.db, "--analysis", "1"], capture_output=True,
                                    text=True, timeout=120)
