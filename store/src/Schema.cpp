@@ -190,7 +190,7 @@ CREATE TABLE bridge_events (
 CREATE VIEW tracked_bridges AS
   SELECT f.tracking_id, k.analysis_id, k.run_id, c.sequence, c.cycle, f.track_id, f.label,
          c.cycle - t.born_cycle AS age, t.born_by, t.ended_by, t.born_cycle, t.ended_cycle,
-         b.size, b.theta, b.inertia, b.inertia_sum, b.com_x, b.com_y, b.com_z, b.base_count,
+         b.size, b.theta, b.inertia, b.com_x, b.com_y, b.com_z, b.base_count,
          b.wraps, b.axis_defined
   FROM bridge_track_frames f
   JOIN trackings k ON k.tracking_id = f.tracking_id
