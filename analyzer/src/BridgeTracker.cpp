@@ -151,9 +151,13 @@ FrameAssignment BridgeTracker::add(const TrackedFrame& frame, std::vector<TrackE
       continues_from[j] = i;
     }
     std::vector<std::size_t> home(live_.size()), source(current.size());
-    std::vector<int> homed(current.size(), 0), sourced(live_.size(), 0);
+    // homed: old bridges whose majority is in j; absorbed: those of them that end there.
+    std::vector<int> homed(current.size(), 0), absorbed(current.size(), 0), sourced(live_.size(), 0);
     for (std::size_t i = 0; i < live_.size(); ++i)
-      if ((home[i] = majority(old_to_new[i], old_sizes[i])) != kNone) ++homed[home[i]];
+      if ((home[i] = majority(old_to_new[i], old_sizes[i])) != kNone) {
+        ++homed[home[i]];
+        if (continues_as[i] == kNone) ++absorbed[home[i]];
+      }
     for (std::size_t j = 0; j < current.size(); ++j)
       if ((source[j] = majority(new_to_old[j], new_sizes[j])) != kNone) ++sourced[source[j]];
 
@@ -178,7 +182,7 @@ FrameAssignment BridgeTracker::add(const TrackedFrame& frame, std::vector<TrackE
       if (parent != kNone && sourced[parent] >= 2) {
         track_of_new[j] = startTrack(j, "split");
         event(TrackEventKind::Split, track_of_new[j], live_[parent].track, 0, static_cast<int>(new_sizes[j]), 0);
-      } else if (homed[j] >= 2) {
+      } else if (absorbed[j] >= 2) {
         track_of_new[j] = startTrack(j, "merge");  // its origin is the merge events of the tracks it absorbed
       } else {
         track_of_new[j] = startTrack(j, "birth");
@@ -190,7 +194,10 @@ FrameAssignment BridgeTracker::add(const TrackedFrame& frame, std::vector<TrackE
       Track& t = tracks_[static_cast<std::size_t>(live_[i].track)];
       t.ended_cycle = frame.cycle;
       const std::size_t j = home[i];
-      if (j != kNone && homed[j] >= 2) {
+      // A merge: into a continued track that holds two majorities, or into a new one born of two.
+      const bool merged = j != kNone && (continues_from[j] != kNone ? homed[j] >= 2
+                                                                    : tracks_[static_cast<std::size_t>(track_of_new[j])].born_by == "merge");
+      if (merged) {
         t.ended_by = "merge";
         const int shared = std::find_if(old_to_new[i].begin(), old_to_new[i].end(),
                                         [&](const Overlap& o) { return o.other == j; })->shared;

@@ -52,21 +52,43 @@ std::vector<std::string> runsOf(Database& db, std::int64_t analysis_id) {
 TrackingSummary trackRun(Database& db, const TrackingRequest& request, const std::string& run_id) {
   TrackingSummary summary;
   summary.run_id = run_id;
+  Transaction tx(db);
+  // A tracking of the same frames is final; one of fewer frames (made with --partial, or before
+  // an extension added items) is replaced, in this transaction, by one of all of them.
+  Statement count = db.prepare(
+      "SELECT COUNT(*) FROM configuration_results r JOIN configurations c ON c.config_id = r.config_id "
+      "WHERE r.analysis_id = ? AND c.run_id = ?");
+  count.bind(1, request.analysis_id).bind(2, run_id);
+  count.step();
+  const std::int64_t available = count.columnInt(0);
+  count.reset();
   Statement existing = db.prepare(
       "SELECT tracking_id, frames, tracks, events FROM trackings "
       "WHERE analysis_id = ? AND run_id = ? AND min_size = ? AND threshold = ?");
   existing.bind(1, request.analysis_id).bind(2, run_id)
       .bind(3, static_cast<std::int64_t>(request.rule.min_size)).bind(4, request.rule.threshold);
   if (existing.step()) {
-    summary.tracking_id = existing.columnInt(0);
-    summary.frames = existing.columnInt(1);
-    summary.tracks = existing.columnInt(2);
-    summary.events = existing.columnInt(3);
-    summary.existed = true;
-    return summary;
+    const std::int64_t old_id = existing.columnInt(0);
+    if (existing.columnInt(1) == available) {
+      summary.tracking_id = old_id;
+      summary.frames = existing.columnInt(1);
+      summary.tracks = existing.columnInt(2);
+      summary.events = existing.columnInt(3);
+      summary.existed = true;
+      existing.reset();
+      tx.commit();
+      return summary;
+    }
+    existing.reset();
+    for (const char* table : {"bridge_events", "bridge_track_frames", "bridge_tracks", "trackings"}) {
+      Statement drop = db.prepare(std::string("DELETE FROM ") + table + " WHERE tracking_id = ?");
+      drop.bind(1, old_id).run();
+    }
+    summary.replaced = true;
+  } else {
+    existing.reset();
   }
 
-  Transaction tx(db);
   Statement insert_tracking = db.prepare(
       "INSERT INTO trackings(analysis_id, run_id, min_size, threshold, frames, tracks, events, created_at) "
       "VALUES (?, ?, ?, ?, 0, 0, 0, strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))");
@@ -147,7 +169,9 @@ std::vector<TrackingSummary> trackAnalysis(Database& db, const TrackingRequest& 
   Statement analysis = db.prepare("SELECT completed_at IS NOT NULL FROM analyses WHERE analysis_id = ?");
   analysis.bind(1, request.analysis_id);
   if (!analysis.step()) throw StoreError("no analysis " + std::to_string(request.analysis_id) + " in the database");
-  if (!analysis.columnInt(0) && !request.allow_incomplete)
+  const bool complete = analysis.columnInt(0) != 0;
+  analysis.reset();  // end the read before trackRun's write transaction
+  if (!complete && !request.allow_incomplete)
     throw StoreError("analysis " + std::to_string(request.analysis_id) +
                      " is not complete; track it when it is, or give --partial to track what is stored");
   std::vector<std::string> runs = runsOf(db, request.analysis_id);

@@ -1,7 +1,11 @@
 // Bridge tracking on synthetic sequences whose events are known by construction.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
+#include <numeric>
+#include <random>
+#include <set>
 
 #include "arches/analyzer/BridgeTracker.h"
 
@@ -139,6 +143,72 @@ TEST(BridgeTracker, RefusesFramesOutOfOrderAndSpheresInTwoBridges) {
   EXPECT_THROW(tracker.add(frame(3, {{1, 2}}), events), std::invalid_argument);
   EXPECT_THROW(tracker.add(frame(4, {{1, 2}, {2, 3}}), events), std::invalid_argument);
   EXPECT_THROW(tracker.add(frame(5, {{1, 1}}), events), std::invalid_argument);
+}
+
+// Random sequences (bridges dissolved, regrouped and perturbed between frames), every threshold:
+// each track has one origin and at most one ending, at most one event per frame, a merge-born
+// track is named by at least two merge events, and every tracked bridge has its own track.
+TEST(BridgeTracker, EventBookkeepingHoldsOnRandomSequences) {
+  std::mt19937_64 rng(11);
+  for (const double threshold : {0.2, 0.34, 0.5, 0.67, 1.0}) {
+    BridgeTracker tracker({2, threshold});
+    std::vector<TrackEvent> all;
+    std::vector<std::vector<std::int64_t>> sets;
+    for (std::uint64_t f = 0; f < 60; ++f) {
+      std::vector<std::int64_t> spheres(120);
+      std::iota(spheres.begin(), spheres.end(), 0);
+      std::shuffle(spheres.begin(), spheres.end(), rng);
+      std::vector<std::vector<std::int64_t>> next;
+      std::vector<char> used(120, 0);
+      // Keep, trim or extend some of the last frame's sets, then group some of the rest.
+      for (const auto& set : sets) {
+        const int what = static_cast<int>(rng() % 4);
+        if (what == 0) continue;
+        std::vector<std::int64_t> s;
+        for (auto m : set)
+          if (!used[static_cast<std::size_t>(m)] && !(what == 2 && rng() % 3 == 0)) s.push_back(m);
+        if (what == 3)
+          for (auto m : spheres)
+            if (!used[static_cast<std::size_t>(m)] && s.size() < set.size() + 2 &&
+                std::find(s.begin(), s.end(), m) == s.end() && rng() % 10 == 0)
+              s.push_back(m);
+        for (auto m : s) used[static_cast<std::size_t>(m)] = 1;
+        if (!s.empty()) next.push_back(s);
+      }
+      std::vector<std::int64_t> rest;
+      for (auto m : spheres)
+        if (!used[static_cast<std::size_t>(m)]) rest.push_back(m);
+      for (std::size_t k = 0; k + 1 < rest.size() / 2;) {
+        const std::size_t n = 1 + rng() % 6;
+        next.emplace_back(rest.begin() + static_cast<std::ptrdiff_t>(k),
+                          rest.begin() + static_cast<std::ptrdiff_t>(std::min(rest.size(), k + n)));
+        k += n;
+      }
+      sets = next;
+      std::vector<TrackEvent> events;
+      const auto a = tracker.add(frame(f, sets), events);
+      std::set<std::int64_t> seen_tracks, seen_in_events;
+      for (const auto& [label, track] : a.label_track)
+        if (track >= 0) {
+          EXPECT_TRUE(seen_tracks.insert(track).second) << "two bridges on track " << track;
+        }
+      for (const auto& e : events) EXPECT_TRUE(seen_in_events.insert(e.track).second) << "two events of track " << e.track;
+      all.insert(all.end(), events.begin(), events.end());
+    }
+    std::map<std::int64_t, int> origins, endings, merges_into;
+    for (const auto& e : all) {
+      if (e.kind == TrackEventKind::Birth || e.kind == TrackEventKind::Split) ++origins[e.track];
+      if (e.kind == TrackEventKind::Death || e.kind == TrackEventKind::Merge) ++endings[e.track];
+      if (e.kind == TrackEventKind::Merge) ++merges_into[e.other_track];
+    }
+    for (const Track& t : tracker.tracks()) {
+      EXPECT_EQ(origins[t.id], (t.born_by == "birth" || t.born_by == "split") ? 1 : 0) << threshold << " " << t.id;
+      EXPECT_EQ(endings[t.id], t.ended_by == "end" ? 0 : 1) << threshold << " " << t.id;
+      if (t.born_by == "merge") {
+        EXPECT_GE(merges_into[t.id], 2) << threshold << " " << t.id;
+      }
+    }
+  }
 }
 
 }  // namespace

@@ -293,6 +293,19 @@ class Tracking(PipelineTest):
         self.assertEqual(again_out.returncode, 0, again_out.stderr)
         self.assertIn("tracked before", again_out.stdout)
         self.assertEqual(tables(1), original)
+        # A tracking of fewer frames than the run now holds (made with --partial, or before an
+        # extension) is redone whole, with the same result.
+        import sqlite3
+        con = sqlite3.connect(p.db)
+        con.execute("UPDATE trackings SET frames = frames - 1 WHERE analysis_id = 1")
+        con.commit()
+        con.close()
+        redo = subprocess.run([p.store, "track", "--db", p.db, "--analysis", "1"], capture_output=True,
+                              text=True, timeout=120)
+        self.assertEqual(redo.returncode, 0, redo.stderr)
+        self.assertIn("replaces a tracking of fewer frames", redo.stdout)
+        self.assertEqual(tables(1), original)
+        self.assertEqual(p.query("SELECT COUNT(*), MAX(frames) FROM trackings WHERE analysis_id = 1"), [(1, 6)])
         bad = subprocess.run([p.store, "track", "--db", p.db, "--analysis", "1", "--threshold", "1.5"],
                              capture_output=True, text=True, timeout=120)
         self.assertEqual(bad.returncode, 2, bad.stderr)

@@ -1,4 +1,4 @@
-// Endpoint syntax and the loopback test behind the bind warning.
+// Endpoint syntax and the loopback test behind the plain-text default.
 #include <gtest/gtest.h>
 
 #include "arches/transport/Endpoints.h"
@@ -31,6 +31,20 @@ TEST(Endpoints, BadSyntaxNamesTheEndpoint) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("pgm://x"), std::string::npos);
   }
+}
+
+TEST(Endpoints, OnlyNumericLoopbackAddressesCountAsLoopback) {
+  // The plain-text default rests on this test: a name or a source;destination pair that may
+  // reach another host must not pass.
+  EXPECT_TRUE(isLoopback("tcp://127.0.0.1:5555"));
+  EXPECT_TRUE(isLoopback("tcp://127.3.2.1:5555"));
+  EXPECT_TRUE(isLoopback("tcp://[::1]:5555"));
+  EXPECT_TRUE(isLoopback("tcp://localhost:5555"));
+  EXPECT_FALSE(isLoopback("tcp://127.0.0.1:1;10.0.0.5:5555"));
+  EXPECT_FALSE(isLoopback("tcp://127.example.com:5555"));
+  EXPECT_FALSE(isLoopback("tcp://128.0.0.1:5555"));
+  EXPECT_FALSE(isLoopback("tcp://[::2]:5555"));
+  EXPECT_FALSE(isLoopback("tcp://*:5555"));
 }
 
 }  // namespace

@@ -1,7 +1,12 @@
 // ZAP request handling and handshake monitoring for CURVE servers.
 #include "arches/transport/Authenticator.h"
 
+#include <pthread.h>
+#include <signal.h>
+
+#include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <future>
@@ -15,6 +20,7 @@ namespace arches::transport {
 
 namespace {
 constexpr const char* kZapEndpoint = "inproc://zeromq.zap.01";
+std::atomic<std::uint64_t> monitor_counter{0};  // monitor endpoints unique in the process
 
 std::mutex registry_mutex;
 std::map<void*, std::weak_ptr<Authenticator>>& registry() {
@@ -60,11 +66,24 @@ void Authenticator::start() {
   auto started = ready.get_future();
   // `ready` lives until it is signalled, once; later failures are only logged.
   thread_ = std::thread([this, &ready] {
+    // Signals go to the other threads (ShutdownSignal), never interrupt a ZAP exchange here.
+    sigset_t all;
+    sigfillset(&all);
+    pthread_sigmask(SIG_BLOCK, &all, nullptr);
     bool signalled = false;
     try {
       zmq::socket_t zap(context_, zmq::socket_type::rep);
       zap.set(zmq::sockopt::linger, 0);
-      zap.bind(kZapEndpoint);
+      // A handler of this context that just stopped may still hold the endpoint for a moment.
+      for (int attempt = 0;; ++attempt) {
+        try {
+          zap.bind(kZapEndpoint);
+          break;
+        } catch (const zmq::error_t& e) {
+          if (e.num() != EADDRINUSE || attempt >= 200) throw;
+          std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        }
+      }
       signalled = true;
       ready.set_value();
       std::map<std::string, zmq::socket_t> monitors;  // domain -> PAIR receiving its events
@@ -146,7 +165,7 @@ std::unique_ptr<Admission> Authenticator::admit(zmq::socket_t& socket, std::set<
     std::lock_guard lock(mutex_);
     domain = "arches-" + std::to_string(next_domain_++);
   }
-  monitor = "inproc://arches-zap-monitor-" + std::to_string(reinterpret_cast<std::uintptr_t>(this)) + "-" + domain;
+  monitor = "inproc://arches-zap-monitor-" + std::to_string(monitor_counter++);
   socket.set(zmq::sockopt::zap_domain, domain);
   // Failed ZAP checks are counted by answer(); the monitor adds what never reaches ZAP.
   if (zmq_socket_monitor(socket.handle(), monitor.c_str(),
@@ -166,13 +185,13 @@ void Authenticator::forget(const std::string& domain) {
 
 void Authenticator::answer(zmq::socket_t& zap) {
   // Request: version, request id, domain, address, routing id, mechanism, credentials...
+  // Every frame is read (REP answers only a whole request); past 16 they are dropped unread.
   std::vector<zmq::message_t> frames;
-  for (;;) {
+  for (bool more = true; more;) {
     zmq::message_t frame;
     if (!zap.recv(frame)) return;
-    const bool more = frame.more();
-    frames.push_back(std::move(frame));
-    if (!more || frames.size() > 16) break;
+    more = frame.more();
+    if (frames.size() < 16) frames.push_back(std::move(frame));
   }
   auto text = [&](std::size_t i) { return i < frames.size() ? frames[i].to_string() : std::string(); };
   const std::string request_id = text(1), domain = text(2), address = text(3), mechanism = text(5);

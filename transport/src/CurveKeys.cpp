@@ -1,10 +1,16 @@
 // Key generation, key files and their validation.
 #include "arches/transport/CurveKeys.h"
 
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -54,17 +60,29 @@ std::map<std::string, std::string> parseKeyFile(const fs::path& file) {
   return fields;
 }
 
+// Writes through a fresh temporary file created with its final mode (no moment when a secret is
+// readable by others, no following a planted link), then renames it into place.
 void writeFile(const fs::path& path, const std::string& text, mode_t mode) {
-  std::error_code ec;
   const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    if (!out) throw KeyError("cannot write '" + tmp.string() + "'");
-    // Restrict before the secret is written.
-    ::chmod(tmp.c_str(), mode);
-    out << text;
-    if (!out.flush()) throw KeyError("cannot write '" + tmp.string() + "'");
+  ::unlink(tmp.c_str());
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, mode);
+  if (fd < 0) throw KeyError("cannot create '" + tmp.string() + "': " + std::strerror(errno));
+  std::size_t written = 0;
+  while (written < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + written, text.size() - written);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      ::close(fd);
+      ::unlink(tmp.c_str());
+      throw KeyError("cannot write '" + tmp.string() + "': " + std::strerror(errno));
+    }
+    written += static_cast<std::size_t>(n);
   }
+  if (::fchmod(fd, mode) != 0 || ::fsync(fd) != 0 || ::close(fd) != 0) {
+    ::unlink(tmp.c_str());
+    throw KeyError("cannot write '" + tmp.string() + "': " + std::strerror(errno));
+  }
+  std::error_code ec;
   fs::rename(tmp, path, ec);
   if (ec) throw KeyError("cannot write '" + path.string() + "': " + ec.message());
 }

@@ -1,6 +1,8 @@
 // Endpoint syntax checks and the loopback test used to warn about exposed binds.
 #include "arches/transport/Endpoints.h"
 
+#include <arpa/inet.h>
+
 #include <stdexcept>
 
 namespace arches::transport {
@@ -26,8 +28,16 @@ void checkEndpointSyntax(const std::string& endpoint) {
 bool isLoopback(const std::string& endpoint) {
   if (startsWith(endpoint, "ipc://") || startsWith(endpoint, "inproc://")) return true;
   if (!startsWith(endpoint, "tcp://")) return false;
-  const std::string host = endpoint.substr(6, endpoint.rfind(':') - 6);
-  return startsWith(host, "127.") || host == "localhost" || host == "[::1]" || host == "::1";
+  // ZeroMQ reads "tcp://source;destination": only a plain address can be judged here.
+  if (endpoint.find(';') != std::string::npos) return false;
+  std::string host = endpoint.substr(6, endpoint.rfind(':') - 6);
+  if (host == "localhost") return true;
+  if (host.size() > 2 && host.front() == '[' && host.back() == ']') host = host.substr(1, host.size() - 2);
+  // Only numeric addresses: a name such as 127.example.com may resolve anywhere.
+  in_addr v4{};
+  if (inet_pton(AF_INET, host.c_str(), &v4) == 1) return (ntohl(v4.s_addr) >> 24) == 127;
+  in6_addr v6{};
+  return inet_pton(AF_INET6, host.c_str(), &v6) == 1 && IN6_IS_ADDR_LOOPBACK(&v6);
 }
 
 }  // namespace arches::transport

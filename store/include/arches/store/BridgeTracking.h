@@ -1,7 +1,8 @@
 // Bridges followed through the stored configurations of a run (arches::analyzer::BridgeTracker)
 // and written to bridge_tracks, bridge_track_frames and bridge_events (schema version 4). One
 // tracking per (analysis, run, min_size, threshold), written in one transaction: it is there
-// whole or not at all, and asking again returns the existing one instead of doubling it.
+// whole or not at all; asking again returns the existing one instead of doubling it, unless the
+// run has gained frames since (a --partial tracking, an extended analysis): then it is redone.
 #pragma once
 
 #include <cstdint>
@@ -29,7 +30,8 @@ struct TrackingSummary {
   std::int64_t tracks = 0;
   std::int64_t events = 0;
   std::map<std::string, std::int64_t> events_by_kind;
-  bool existed = false;  // tracked before: nothing was written
+  bool existed = false;   // tracked before, the same frames: nothing was written
+  bool replaced = false;  // an earlier tracking of fewer frames was replaced by this one
 };
 
 // Throws StoreError naming the analysis when it does not exist, is incomplete (unless allowed),
