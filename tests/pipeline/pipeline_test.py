@@ -620,13 +620,36 @@ def free_tcp_port(address):
         return s.getsockname()[1]
 
 
+# Three peers that must be refused: a plain-text PUSH, a CURVE client with the store's key but an
+# unlisted client key, and a CURVE client holding a wrong server key; each pushes a forged result.
+STRANGERS = """
+import sys, time, zmq
+results, control, forged, store_key, intruder_public, intruder_secret = sys.argv[1:7]
+frame = open(forged, "rb").read()
+ctx = zmq.Context()
+sockets = []
+for endpoint, server_key in ((results, None), (results, store_key), (control, intruder_public)):
+    s = ctx.socket(zmq.PUSH)
+    s.linger = 0
+    if server_key:
+        s.curve_publickey, s.curve_secretkey = intruder_public.encode(), intruder_secret.encode()
+        s.curve_serverkey = server_key.encode()
+    s.connect(endpoint)
+    try:
+        s.send(frame, zmq.NOBLOCK)
+    except zmq.Again:
+        pass  # no handshake completed: the frame never leaves, which is the point
+    sockets.append(s)
+time.sleep(600)
+"""
+
+
 class Curve(PipelineTest):
     """CURVE on a non-loopback address, as across hosts: the pipeline runs authenticated, and a
     plain-text peer, a peer with an unlisted key and a peer holding the wrong server key are
     refused, counted and logged, and nothing they send is stored."""
 
     def test_authenticated_pipeline_refuses_strangers(self):
-        import zmq
         from arches.v1 import pipeline_pb2
         p = self.p
         address = non_loopback_ipv4()
@@ -668,26 +691,20 @@ class Curve(PipelineTest):
 
         with open(os.path.join(strangers, "intruder.key")) as f:
             secret = next(line.split("=", 1)[1].strip() for line in f if line.startswith("secret"))
-        intruder = (public_key(os.path.join(strangers, "intruder.pub")).encode(), secret.encode())
-        ctx = zmq.Context()
-        self.addCleanup(ctx.destroy, 0)  # never block the interpreter's exit on a frame in flight
-        plain = ctx.socket(zmq.PUSH)     # no CURVE at all, on results
-        unlisted = ctx.socket(zmq.PUSH)  # CURVE with the store's key, but a client key not on the list
-        misled = ctx.socket(zmq.PUSH)    # CURVE with a wrong server key, on control
-        for sock, server_key in ((unlisted, public_key(key("store.pub"))), (misled, intruder[0].decode())):
-            sock.curve_publickey, sock.curve_secretkey = intruder
-            sock.curve_serverkey = server_key.encode()
-        for sock, endpoint in ((plain, results), (unlisted, results), (misled, control)):
-            sock.connect(endpoint)
-            try:
-                sock.send(forged_result(), zmq.NOBLOCK)
-            except zmq.Again:
-                pass  # no handshake completed: the frame never leaves, which is the point
+        forged = os.path.join(p.dir, "forged.bin")
+        with open(forged, "wb") as f:
+            f.write(forged_result())
+        # The strangers run in a process of their own, killed at the end: libzmq can block a
+        # context's termination while a refused CURVE handshake is being retried.
+        p.spawn("strangers", ["/usr/bin/python3", "-c", STRANGERS, results, control, forged,
+                              public_key(key("store.pub")), public_key(os.path.join(strangers, "intruder.pub")),
+                              secret])
+        # The plain-text peer is the only handshake failure on results, the misled one the only
+        # one on control (libzmq reports the first as a mechanism mismatch or without detail).
         p.wait_for(lambda: "rejected unauthenticated on results" in p.read_log("store")
-                   and "plain-text client" in p.read_log("store")
-                   and "does not decrypt" in p.read_log("store"), what="three strangers refused")
-        for sock in (plain, unlisted, misled):
-            sock.close(linger=0)
+                   and "rejected handshake on results" in p.read_log("store")
+                   and "rejected handshake on control" in p.read_log("store"), what="three strangers refused")
+        self.assertIn("does not decrypt", p.read_log("store"))
 
         self.assertIsNone(store.poll(), "store still running")
         self.assertEqual(p.query("SELECT COUNT(*) FROM configuration_results"), [(1,)])

@@ -29,7 +29,8 @@ std::map<void*, std::weak_ptr<Authenticator>>& registry() {
 }
 
 std::string handshakeFailure(std::uint16_t event, std::uint32_t value) {
-  if (event == ZMQ_EVENT_HANDSHAKE_FAILED_NO_DETAIL) return "handshake failed (no detail)";
+  if (event == ZMQ_EVENT_HANDSHAKE_FAILED_NO_DETAIL)
+    return "handshake failed without detail (a plain-text peer, or one that hung up)";
   switch (value) {
     case ZMQ_PROTOCOL_ERROR_ZMTP_MECHANISM_MISMATCH:
       return "the peer does not speak CURVE (a plain-text client?)";
