@@ -163,16 +163,21 @@ def main():
     import matplotlib.pyplot as plt
     os.makedirs(args.out, exist_ok=True)
     order = sorted(groups, key=lambda p: groups[p][0]["amplitude"])
+
+    def save(fig, ax, xlabel, ylabel, name, legend_size=8):
+        for a in (ax if isinstance(ax, (list, tuple, np.ndarray)) else [ax]):
+            a.set_xlabel(xlabel)
+            a.set_ylabel(ylabel)
+            a.legend(fontsize=legend_size)
+        fig.tight_layout()
+        fig.savefig(os.path.join(args.out, name), dpi=120)
+
     fig, ax = plt.subplots(figsize=(5, 4))
     for preset in order:
         curves = np.array([x["survival"] for x in groups[preset]])
         ax.semilogy(taus, np.nanmean(curves, axis=0), marker="o", ms=3,
                     label=f"{preset} (A = {groups[preset][0]['amplitude']:.3f})")
-    ax.set_xlabel("τ (cycles)")
-    ax.set_ylabel("S(τ): bridges still there τ cycles after birth")
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(os.path.join(args.out, "survival.png"), dpi=120)
+    save(fig, ax, "τ (cycles)", "S(τ): bridges still there τ cycles after birth", "survival.png")
     fig, ax = plt.subplots(figsize=(5, 4))
     for preset in order:
         life = np.concatenate([x["lifetimes"] for x in groups[preset]])
@@ -180,11 +185,7 @@ def main():
             continue
         values, counts = np.unique(life, return_counts=True)
         ax.loglog(values, counts / counts.sum(), marker="o", ms=3, ls="-", label=preset)
-    ax.set_xlabel("lifetime (cycles)")
-    ax.set_ylabel("fraction of tracks")
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(os.path.join(args.out, "lifetimes.png"), dpi=120)
+    save(fig, ax, "lifetime (cycles)", "fraction of tracks", "lifetimes.png")
     fig, axes = plt.subplots(1, len(order), figsize=(4 * len(order), 3.6), squeeze=False)
     for ax, preset in zip(axes[0], order):
         s = np.concatenate([x["steps"] for x in groups[preset]])
@@ -192,11 +193,8 @@ def main():
             ax.scatter(np.degrees(s[:, 3]), s[:, 1], s=6, label="survivors' turning R")
             ax.scatter(np.degrees(s[:, 4]), s[:, 1], s=6, marker="x", label="turnover T")
         ax.set_title(preset)
-        ax.set_xlabel("contribution to Δθ̄ per cycle (°)")
-        ax.set_ylabel("Δφ per cycle")
-        ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(os.path.join(args.out, "reorientation-vs-compaction.png"), dpi=120)
+    save(fig, list(axes[0]), "contribution to Δθ̄ per cycle (°)", "Δφ per cycle", "reorientation-vs-compaction.png",
+         legend_size=7)
     fig, ax = plt.subplots(figsize=(5, 4))
     for preset in order:
         ages = collections.defaultdict(lambda: [0.0, 0])
@@ -206,11 +204,7 @@ def main():
                 ages[a][1] += n
         keep = sorted(a for a in ages if ages[a][1] >= 20)
         ax.plot(keep, [math.degrees(ages[a][0] / ages[a][1]) for a in keep], marker="o", ms=3, label=preset)
-    ax.set_xlabel("age (cycles since birth)")
-    ax.set_ylabel("mean θ of surviving bridges (°)")
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(os.path.join(args.out, "theta-vs-age.png"), dpi=120)
+    save(fig, ax, "age (cycles since birth)", "mean θ of surviving bridges (°)", "theta-vs-age.png")
     longest_bridge(con, args, os.path.join(args.out, "long-lived-bridge.png"), plt)
     print(f"figures in {args.out}: survival.png lifetimes.png reorientation-vs-compaction.png theta-vs-age.png "
           "long-lived-bridge.png")

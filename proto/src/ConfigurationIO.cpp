@@ -5,11 +5,13 @@
 #include <fstream>
 #include <sstream>
 
-#include <google/protobuf/stubs/logging.h>  // SetLogHandler: where protobuf 3.21 declares it
 #include <google/protobuf/io/coded_stream.h>
 #include <google/protobuf/io/zero_copy_stream_impl.h>
 #include <google/protobuf/util/delimited_message_util.h>
 #include <google/protobuf/util/json_util.h>
+// google::protobuf::SetLogHandler, used below to fold protobuf's own parse messages into our
+// one-line errors, is declared in this header in the protobuf of Debian 12.
+#include <google/protobuf/stubs/logging.h>
 
 namespace arches::schema {
 
