@@ -1,7 +1,7 @@
 // arches-cycle-check: replays the cycle after a shaking checkpoint and checks every drop-and-roll
 // turn as it happens: a turn that leaves its mover closer than σ(1 − tolerance) to any sphere is
 // printed with the mover's state, so an overlap found in the output can be traced to the turn
-// that made it. Exit codes: 0 no overlap made, 1 at least one, 2 bad arguments or checkpoint.
+// that made it. Exit codes in CheckExitCodes.h (1: at least one turn made an overlap).
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -9,6 +9,7 @@
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 
+#include "CheckExitCodes.h"
 #include "arches/generator/Checkpoint.h"
 #include "arches/generator/Shaking.h"
 
@@ -65,10 +66,11 @@ int main(int argc, char** argv) {
   app.add_flag("--dump", dump,
                "print each overlapping turn's start and every sphere within 3σ of it (nearest images), as C++ "
                "initialisers for a regression test");
+  app.footer(tools::kCheckExitCodesHelp);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
+    return app.exit(e) == 0 ? tools::kCheckPassed : tools::kCheckUsage;
   }
   std::size_t overlaps = 0;
   try {
@@ -110,8 +112,8 @@ int main(int argc, char** argv) {
     }
   } catch (const std::exception& e) {
     spdlog::error("arches-cycle-check: {}", e.what());
-    return 2;
+    return tools::kCheckUsage;
   }
   std::printf("overlapping turns: %zu\n", overlaps);
-  return overlaps == 0 ? 0 : 1;
+  return overlaps == 0 ? tools::kCheckPassed : tools::kCheckFailed;
 }
