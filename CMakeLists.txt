@@ -38,6 +38,7 @@ add_subdirectory(transport)
 add_subdirectory(analyzer)
 add_subdirectory(generator)
 add_subdirectory(store)
+add_subdirectory(importer)
 
 # The three executables are what the Docker image and `cmake --install` ship.
 include(GNUInstallDirs)

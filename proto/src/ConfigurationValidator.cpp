@@ -35,6 +35,24 @@ void checkCoordinates(const google::protobuf::RepeatedField<double>& xyz, const 
   }
 }
 
+// A sphere diameter list is empty (every sphere has `diameter`) or one value per sphere, each
+// finite and within a factor 10³ of `diameter`: beyond that the cell lists the analysis sizes
+// by the largest sphere would scan ~10⁹ cells of the smallest.
+constexpr double kMaxDiameterRatio = 1e3;
+
+void checkDiameters(const google::protobuf::RepeatedField<double>& d, long long spheres, const char* name,
+                    double diameter) {
+  if (d.empty()) return;
+  if (d.size() != spheres)
+    fail(std::string(name) + " has " + std::to_string(d.size()) + " values for " + std::to_string(spheres) +
+         " spheres (give none, or one per sphere)");
+  for (int k = 0; k < d.size(); ++k)
+    if (!(std::isfinite(d[k]) && d[k] > 0 && d[k] <= kMaxDiameterRatio * diameter &&
+          d[k] * kMaxDiameterRatio >= diameter))
+      fail(std::string(name) + "[" + std::to_string(k) + "] = " + num(d[k]) +
+           " must be finite and positive, within a factor 1000 of diameter = " + num(diameter));
+}
+
 }  // namespace
 
 void validate(const v1::Configuration& config, const ValidationOptions& options) {
@@ -62,6 +80,8 @@ void validate(const v1::Configuration& config, const ValidationOptions& options)
   const long long n_base = config.base_positions_size() / 3;
   if (options.require_mobile_spheres && n_mobile == 0) fail("no mobile spheres (empty configuration)");
   if (n_mobile + n_base > (1ll << 30)) fail("too many spheres: " + std::to_string(n_mobile + n_base));
+  checkDiameters(config.diameters(), n_mobile, "diameters", config.diameter());
+  checkDiameters(config.base_diameters(), n_base, "base_diameters", config.diameter());
 
   if (config.supports_size() != 3 * n_mobile)
     fail("supports has " + std::to_string(config.supports_size()) + " entries; 3 × " + std::to_string(n_mobile) +

@@ -23,6 +23,8 @@ const char* generationName(v1::GenerationKind kind) {
       return "sequential";
     case v1::GENERATION_KIND_SHAKEN:
       return "shaken";
+    case v1::GENERATION_KIND_IMPORTED:
+      return "imported";
     default:
       return "unspecified";
   }

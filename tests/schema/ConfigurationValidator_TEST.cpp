@@ -43,6 +43,22 @@ std::string errorOf(const v1::Configuration& c) {
 
 TEST(ConfigurationValidator, AcceptsWellFormed) { EXPECT_EQ(errorOf(smallConfiguration()), ""); }
 
+TEST(ConfigurationValidator, PerSphereDiametersAreEmptyOrComplete) {
+  auto c = smallConfiguration();
+  c.add_diameters(1.1);
+  EXPECT_THAT(errorOf(c), HasSubstr("diameters has 1 values for 2 spheres"));
+  c.add_diameters(0.9);
+  EXPECT_EQ(errorOf(c), "");
+  for (double d : {1.0, 1.2}) c.add_base_diameters(d);
+  EXPECT_THAT(errorOf(c), HasSubstr("base_diameters has 2 values for 3 spheres"));
+  c.add_base_diameters(std::numeric_limits<double>::quiet_NaN());
+  EXPECT_THAT(errorOf(c), HasSubstr("base_diameters[2] = nan must be finite and positive"));
+  c.set_base_diameters(2, 1e4);
+  EXPECT_THAT(errorOf(c), HasSubstr("within a factor 1000"));
+  c.set_base_diameters(2, 1.0);
+  EXPECT_EQ(errorOf(c), "");
+}
+
 TEST(ConfigurationValidator, RejectsEmpty) {
   auto c = smallConfiguration();
   c.clear_positions();

@@ -21,7 +21,8 @@ struct ValidationOptions {
 // Throws InvalidConfiguration on the first problem found. Checks: schema version, box and
 // diameter finite and positive, array lengths multiples of 3 (pairs for contacts), finite
 // coordinates, three supports per mobile sphere, support ids in range, no self-support,
-// no repeated support, UNSTABLE all-or-nothing, contact ids in range.
+// no repeated support, UNSTABLE all-or-nothing, contact ids in range, per-sphere diameter lists
+// empty or complete with finite values within 10³ of `diameter`.
 void validate(const v1::Configuration& config, const ValidationOptions& options = {});
 
 }  // namespace arches::schema

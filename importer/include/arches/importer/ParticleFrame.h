@@ -1,0 +1,51 @@
+// One frame of another code's particle output, as read: the box, and per atom its id, type,
+// centre and radius. Readers (LammpsDump.h, ExtendedXyz.h) fill it; ImportedConfiguration.h
+// turns it into a Configuration message.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "arches/core/PeriodicBox.h"
+
+namespace arches::importer {
+
+// Bad input: the message names the source, the line where it can, and what is wrong.
+struct ImportError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct BoxBounds {
+  double lo[3] = {0, 0, 0};
+  double hi[3] = {0, 0, 0};
+  bool periodic[3] = {false, false, false};
+  double side(int k) const { return hi[k] - lo[k]; }
+};
+
+struct Atom {
+  std::int64_t id = 0;  // the source's atom id (LAMMPS id; line number in extended XYZ)
+  std::string type;     // LAMMPS atom type or XYZ species, as text
+  Vec3 position = Vec3::Zero();
+  double radius = NAN;  // NaN when the source has no radius column
+};
+
+struct ParticleFrame {
+  std::string source;         // file the frame came from
+  std::size_t index = 0;      // 0-based frame number in that file
+  std::int64_t timestep = 0;  // the source's timestep (0 where the format has none)
+  BoxBounds box;
+  std::vector<Atom> atoms;
+};
+
+// Interacting pairs of one frame by the source's atom ids, e.g. a LAMMPS `compute pair/local`
+// or `property/local` dump.
+struct ContactFrame {
+  std::string source;
+  std::int64_t timestep = 0;
+  std::vector<std::pair<std::int64_t, std::int64_t>> pairs;
+};
+
+}  // namespace arches::importer
