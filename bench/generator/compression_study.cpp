@@ -3,7 +3,7 @@
 // one and the same expanded and randomised bed (docs/shaking.md, "Event-chain compression").
 //
 //   bench_compression_study [--preset phi0.580] [--warmup 30] [--seed 1] [--rounds 1]
-//       [--local SWEEPS:BLOCK] [--ecmc L:TOTAL_D:BLOCK_D]... [--drop]
+//       [--local SWEEPS:BLOCK | none] [--ecmc L:TOTAL_D:BLOCK_D]... [--skin S] [--segment S] [--drop]
 //
 // Prints one row per block: method, its parameter, the effort so far (sweeps, or displacement
 // per sphere in σ), the compression's CPU seconds so far (this thread; the measurement is not
@@ -46,7 +46,7 @@ CellList cellsOf(const Packing& p) {
 }
 
 struct Measure {
-  double phi, z_mean_height, z_coordination;
+  double phi, z_mean_height, z_coordination, top;
 };
 
 Measure measure(const Packing& p, const std::vector<SupportIds>& supports, bool with_graph) {
@@ -56,7 +56,7 @@ Measure measure(const Packing& p, const std::vector<SupportIds>& supports, bool 
   const analyzer::ConfigurationView view(c);
   using analyzer::ConfigurationStatistics;
   const double top = ConfigurationStatistics::highestMobileCentre(view);
-  Measure m{ConfigurationStatistics::packingFractionBetween(view, 6 * p.sigma(), top - 6 * p.sigma()), 0, 0};
+  Measure m{ConfigurationStatistics::packingFractionBetween(view, 6 * p.sigma(), top - 6 * p.sigma()), 0, 0, top};
   for (std::size_t i = p.baseCount(); i < p.size(); ++i) m.z_mean_height += p.position(static_cast<int>(i)).z();
   m.z_mean_height /= static_cast<double>(p.mobileCount());
   if (with_graph) {
@@ -94,6 +94,7 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 1;
   int local_sweeps = 1800, local_block = 100;
   bool drop = false, local = true;
+  double skin = EventChainOptions{}.skin, segment = EventChainOptions{}.max_segment;
   std::vector<EcmcSpec> ecmc;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -127,6 +128,10 @@ int main(int argc, char** argv) {
         return 2;
       }
       ecmc.push_back(s);
+    } else if (a == "--skin") {
+      skin = std::stod(next());
+    } else if (a == "--segment") {
+      segment = std::stod(next());
     } else if (a == "--drop") {
       drop = true;
     } else {
@@ -153,10 +158,11 @@ int main(int argc, char** argv) {
   }
   const std::vector<SupportIds> unstable(start.mobileCount(), {kUnstableId, kUnstableId, kUnstableId});
   const Measure m0 = measure(start, unstable, false);
-  std::printf("# preset %s N %zu warmup %d seed %llu A %g T %g; start phi %.5f z_mean_height %.5f\n", preset.c_str(),
-              start.mobileCount(), warmup, static_cast<unsigned long long>(seed), params.amplitude,
-              params.compression.temperature, m0.phi, m0.z_mean_height);
-  std::printf("# method parameter effort cpu_s phi z_mean_height [events passes lifts base_reversals jammed]\n");
+  std::printf("# preset %s N %zu warmup %d seed %llu A %g T %g; start phi %.5f z_mean_height %.5f top %.4f\n",
+              preset.c_str(), start.mobileCount(), warmup, static_cast<unsigned long long>(seed), params.amplitude,
+              params.compression.temperature, m0.phi, m0.z_mean_height, m0.top);
+  std::printf(
+      "# method parameter effort cpu_s phi z_mean_height top [events passes lifts base_reversals jammed rebuilds]\n");
 
   for (int round = 0; round < rounds; ++round) {
     if (local) {
@@ -172,7 +178,8 @@ int main(int argc, char** argv) {
         step = mc.compress(random, o, step).final_step;
         cpu += threadCpuSeconds() - t0;
         const Measure m = measure(p, unstable, false);
-        std::printf("local step0=%.4f %d %.4f %.5f %.5f\n", run.monteCarloStep(), done, cpu, m.phi, m.z_mean_height);
+        std::printf("local step0=%.4f %d %.4f %.5f %.5f %.4f\n", run.monteCarloStep(), done, cpu, m.phi,
+                    m.z_mean_height, m.top);
         std::fflush(stdout);
       }
       if (drop && round == 0) dropAndReport("local", std::to_string(local_sweeps) + "sweeps", params, p);
@@ -186,6 +193,8 @@ int main(int argc, char** argv) {
       o.temperature = params.compression.temperature;
       o.chain_length = s.length;
       o.displacement_per_sphere = s.block;
+      o.skin = skin;
+      o.max_segment = segment;
       double cpu = 0;
       EventChainReport total;
       char parameter[64];
@@ -195,8 +204,9 @@ int main(int argc, char** argv) {
         total.add(ec.compress(random, o));
         cpu += threadCpuSeconds() - t0;
         const Measure m = measure(p, unstable, false);
-        std::printf("ecmc %s %g %.4f %.5f %.5f %zu %zu %zu %zu %zu\n", parameter, done, cpu, m.phi, m.z_mean_height,
-                    total.events, total.passes, total.lifts, total.base_reversals, total.jammed_chains);
+        std::printf("ecmc %s %g %.4f %.5f %.5f %.4f %zu %zu %zu %zu %zu %zu\n", parameter, done, cpu, m.phi,
+                    m.z_mean_height, m.top, total.events, total.passes, total.lifts, total.base_reversals,
+                    total.jammed_chains, total.rebuilds);
         std::fflush(stdout);
       }
       if (drop && round == 0) dropAndReport("ecmc", parameter, params, p);

@@ -258,6 +258,35 @@ TEST(EventChain, DenseBedNeverOverlapsAndTheBaseNeverMoves) {
   EXPECT_GT(total.lifts, 1000u);
 }
 
+TEST(EventChain, VerletListsGiveTheCellListsChains) {
+  // The same chains, bit for bit, whether the collisions are searched in the Verlet lists or in
+  // the cell list itself (a dense bed, many rebuilds).
+  SequentialParameters sp;
+  sp.n = 200;
+  sp.box = {4.0, 4.0};
+  sp.seed = 4;
+  const DepositResult deposit = runSequentialDeposit(sp);
+  std::vector<Vec3> out[2];
+  std::size_t rebuilds = 0;
+  for (int lists = 0; lists < 2; ++lists) {
+    Packing p = deposit.packing;
+    CellList cells = cellsOf(p);
+    expand(p, cells, 0.06, expansionOrigin(p));
+    EventChain ec(p, cells);
+    EventChainOptions o;
+    o.chain_length = 1.0;
+    o.skin = 0.2;
+    o.neighbour_lists = lists == 1;
+    Random random(21);
+    const EventChainReport r = ec.run(random, o, 1500);
+    if (lists == 1) rebuilds = r.rebuilds;
+    out[lists] = p.positions();
+  }
+  EXPECT_GT(rebuilds, 3u);
+  ASSERT_EQ(out[0].size(), out[1].size());
+  for (std::size_t i = 0; i < out[0].size(); ++i) ASSERT_EQ(out[0][i], out[1][i]) << "sphere " << i;
+}
+
 TEST(EventChain, OptionsAreChecked) {
   EventChainOptions o;
   EXPECT_NO_THROW(validate(o));
@@ -268,6 +297,9 @@ TEST(EventChain, OptionsAreChecked) {
   EXPECT_THROW(validate(o), InvalidGeometry);
   o = {};
   o.max_segment = 0;
+  EXPECT_THROW(validate(o), InvalidGeometry);
+  o = {};
+  o.skin = 0;
   EXPECT_THROW(validate(o), InvalidGeometry);
   o = {};
   o.displacement_per_sphere = 3;
