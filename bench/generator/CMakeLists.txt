@@ -12,8 +12,3 @@ target_link_libraries(bench_drop_and_roll PRIVATE arches_generator benchmark::be
 # Numerical-stability campaign of the drop and roll (docs/numerics.md): every turn audited.
 add_executable(arches-turn-stress turn_stress.cpp)
 target_link_libraries(arches-turn-stress PRIVATE arches_generator_stress CLI11::CLI11 spdlog::spdlog arches_warnings)
-
-# Compaction against CPU of the compression stage, local Monte Carlo against event chains
-# (docs/shaking.md, "Event-chain compression").
-add_executable(bench_compression_study compression_study.cpp)
-target_link_libraries(bench_compression_study PRIVATE arches_generator arches_analyzer arches_warnings)

@@ -18,5 +18,3 @@ if(TARGET arches-generator)
                                                        ARCHES_CYCLE_CHECK_EXE="$<TARGET_FILE:arches-cycle-check>")
 endif()
 
-# Event-chain compression: collision search, equilibrium against the local Monte Carlo, invariants.
-arches_add_test(event_chain_tests SOURCES EventChain_TEST.cpp LIBS arches_generator)

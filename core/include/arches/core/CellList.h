@@ -5,8 +5,7 @@
 // cells.move(id, p) after a sphere moves (O(1) when it stays in its cell); cells.remove(id).
 // forEachNear(p, r, f) calls f(id) for a superset of the ids within distance r of p (callers
 // test the true distance with PeriodicBox::minimumImage); forEachInLayer(k, p, r, f) does the same
-// restricted to one z layer, which lets a falling sphere scan downward and stop early;
-// forEachInBox(c, h, f) for an axis-aligned box.
+// restricted to one z layer, which lets a falling sphere scan downward and stop early.
 #pragma once
 
 #include <algorithm>
@@ -41,20 +40,6 @@ class CellList {
     const int nxs = columnRange(p.x(), radius, cx_, nx_, ix);
     const int nys = columnRange(p.y(), radius, cy_, ny_, iy);
     visitColumns(layer, layer, ix, nxs, iy, nys, f);
-  }
-
-  // A superset of the ids whose centres lie in the axis-aligned box centre ± half (x and y
-  // periodic), for searches along a straight segment (the event chains' collision search).
-  template <class F>
-  void forEachInBox(const Vec3& centre, const Vec3& half, F&& f) const {
-    if (layers_ == 0) return;
-    const int lo = std::max(0, layerOf(centre.z() - half.z()));
-    const int hi = std::min(static_cast<int>(layers_) - 1, layerOf(centre.z() + half.z()));
-    if (lo > hi) return;
-    int ix[kMaxSpan], iy[kMaxSpan];
-    const int nxs = columnRange(centre.x(), half.x(), cx_, nx_, ix);
-    const int nys = columnRange(centre.y(), half.y(), cy_, ny_, iy);
-    visitColumns(lo, hi, ix, nxs, iy, nys, f);
   }
 
   template <class F>
