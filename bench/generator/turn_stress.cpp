@@ -100,7 +100,7 @@ Row stressPreset(const std::string& preset, std::size_t turns, std::size_t n, do
     ++cycles;
     const auto& supports = run.supports();
     for (std::size_t m = 0; m < supports.size(); ++m)
-      row.state.add(clearanceOf(packing, static_cast<int>(m + packing.baseCount()), supports[m]));
+      row.state.add(clearanceOf(packing, static_cast<int>(m), supports[m]));
   }
   row.seconds = secondsSince(t0);
   row.note = std::to_string(cycles) + " cycles from the sequential deposit, seed " + std::to_string(seed);

@@ -31,14 +31,15 @@ double nearestDistance(const Packing& packing, const CellList& cells, const Vec3
 
 // Points at exactly σ from two base centres and at >= σ from all others: the corners of any
 // region of the floor still free for a new disc (a free region always has such corners once
-// the layer is dense enough that no free region is a whole disc).
+// the layer is dense enough that no free region is a whole disc). `cells` holds the base alone.
 std::vector<Vec3> freeVertices(const Packing& packing, const CellList& cells) {
   const double s = packing.sigma();
   std::vector<Vec3> out;
-  for (std::size_t i = 0; i < packing.size(); ++i) {
-    const Vec3& a = packing.position(static_cast<int>(i));
+  for (std::size_t n = 0; n < packing.baseCount(); ++n) {
+    const int i = packing.baseId(n);
+    const Vec3& a = packing.position(i);
     cells.forEachNear(a, 2 * s, [&](int j) {
-      if (j <= static_cast<int>(i)) return;
+      if (j <= i) return;
       const Vec3 b = packing.box().imageNear(packing.position(j), a);
       const Vec3 d = b - a;
       const double l = d.norm();
@@ -50,7 +51,7 @@ std::vector<Vec3> freeVertices(const Packing& packing, const CellList& cells) {
         Vec3 v = mid + sign * off * perp;
         double nearest = std::numeric_limits<double>::infinity();
         cells.forEachNear(v, s, [&](int k) {
-          if (k == static_cast<int>(i) || k == j) return;
+          if (k == i || k == j) return;
           nearest = std::min(nearest, packing.box().minimumImage(packing.position(k) - v).norm());
         });
         if (nearest >= s) out.push_back(packing.box().wrap(v));
@@ -63,7 +64,7 @@ std::vector<Vec3> freeVertices(const Packing& packing, const CellList& cells) {
 }  // namespace
 
 BaseReport buildBase(Packing& packing, const BaseOptions& options, std::uint64_t seed) {
-  if (packing.size() != 0) throw std::logic_error("buildBase needs an empty packing");
+  if (packing.baseCount() != 0) throw std::logic_error("buildBase needs a packing without base spheres");
   BaseReport report;
   if (options.kind == BaseKind::Flat) return report;
   if (!(options.random_attempts_per_area >= 0))
@@ -107,17 +108,17 @@ BaseReport buildBase(Packing& packing, const BaseOptions& options, std::uint64_t
         }
     if (!placed) break;
   }
-  report.coverage = static_cast<double>(packing.size()) * (M_PI * s * s / 4) / (box.lx * box.ly);
+  report.coverage = static_cast<double>(packing.baseCount()) * (M_PI * s * s / 4) / (box.lx * box.ly);
   return report;
 }
 
 bool floorReachable(const Packing& packing) {
   if (packing.baseCount() == 0) return true;
   // Project the base onto the plane z = σ/2, where the corner test applies.
-  Packing flat(packing.box(), packing.sigma());
+  Packing flat(packing.box(), packing.sigma(), 0);
   CellList cells(packing.box(), packing.sigma());
-  for (std::size_t i = 0; i < packing.baseCount(); ++i) {
-    Vec3 p = packing.position(static_cast<int>(i));
+  for (std::size_t k = 0; k < packing.baseCount(); ++k) {
+    Vec3 p = packing.position(packing.baseId(k));
     p.z() = packing.sigma() / 2;
     const int id = flat.addBase(p);
     cells.insert(id, flat.position(id));

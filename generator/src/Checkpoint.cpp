@@ -1,6 +1,7 @@
 // Checkpoint: a little-endian binary record of a ShakingState, with a magic line and an end marker.
 #include "arches/generator/Checkpoint.h"
 
+#include <array>
 #include <bit>
 #include <cstdio>
 #include <filesystem>
@@ -90,9 +91,28 @@ std::map<std::string, std::string> readMap(Reader& r) {
   return m;
 }
 
+// The file's sphere numbering (base first, see Checkpoint.h) from sphere ids and back; the
+// negative ids (floor, unstable) are the same in both.
+struct FileOrder {
+  std::int64_t n_mobile, n_base;
+  std::int64_t fileIndex(std::int64_t id) const {
+    if (id < 0) return id;
+    return id < n_mobile ? id + n_base : id - n_mobile;
+  }
+  std::int64_t sphereId(std::int64_t index) const {
+    if (index < 0) return index;
+    return index < n_base ? index + n_mobile : index - n_base;
+  }
+};
+
 }  // namespace
 
 void saveCheckpoint(const std::string& path, const ShakingState& s) {
+  if (s.n_mobile > s.positions.size() || s.supports.size() != s.n_mobile)
+    throw CheckpointError("checkpoint " + path + ": " + std::to_string(s.supports.size()) + " support triples for " +
+                          std::to_string(s.n_mobile) + " mobile spheres of " + std::to_string(s.positions.size()));
+  const auto n_mobile = static_cast<std::int64_t>(s.n_mobile);
+  const FileOrder order{n_mobile, static_cast<std::int64_t>(s.positions.size()) - n_mobile};
   Writer w;
   w.raw(kMagic, sizeof kMagic - 1);
   writeMap(w, s.parameters);
@@ -105,11 +125,15 @@ void saveCheckpoint(const std::string& path, const ShakingState& s) {
   w.f64(s.box.lx);
   w.f64(s.box.ly);
   w.f64(s.sigma);
-  w.u64(s.n_base);
+  w.u64(static_cast<std::uint64_t>(order.n_base));
   w.u64(s.positions.size());
-  for (const Vec3& p : s.positions) w.f64(p.x()), w.f64(p.y()), w.f64(p.z());
+  for (std::size_t i = 0; i < s.positions.size(); ++i) {
+    const Vec3& p = s.positions[static_cast<std::size_t>(order.sphereId(static_cast<std::int64_t>(i)))];
+    w.f64(p.x()), w.f64(p.y()), w.f64(p.z());
+  }
   w.u64(s.supports.size());
-  for (const SupportIds& t : s.supports) w.i64(t[0]), w.i64(t[1]), w.i64(t[2]);
+  for (const SupportIds& t : s.supports)
+    for (int id : t) w.i64(order.fileIndex(id));
   w.u64(kEndMarker);
 
   const std::string temporary = path + ".tmp";
@@ -146,21 +170,35 @@ ShakingState loadCheckpoint(const std::string& path) {
   s.box.lx = r.f64();
   s.box.ly = r.f64();
   s.sigma = r.f64();
-  s.n_base = r.u64();
+  const std::uint64_t n_base = r.u64();
   const std::uint64_t n = r.count(1ull << 32, "position");
-  s.positions.resize(n);
-  for (auto& p : s.positions) {
+  std::vector<Vec3> in_file(n);
+  for (auto& p : in_file) {
     const double x = r.f64(), y = r.f64(), z = r.f64();
     p = Vec3(x, y, z);
   }
   const std::uint64_t m = r.count(1ull << 32, "support");
-  s.supports.resize(m);
-  for (auto& t : s.supports)
-    for (int& id : t) id = static_cast<int>(r.i64());
+  std::vector<std::array<std::int64_t, 3>> file_supports(m);
+  for (auto& t : file_supports)
+    for (auto& index : t) index = r.i64();
   if (r.u64() != kEndMarker) throw CheckpointError("checkpoint " + path + ": missing end marker (damaged file)");
-  if (s.n_base > n || m != n - s.n_base)
+  if (n_base > n || m != n - n_base)
     throw CheckpointError("checkpoint " + path + ": " + std::to_string(m) + " support triples for " +
-                          std::to_string(n) + " spheres with " + std::to_string(s.n_base) + " base spheres");
+                          std::to_string(n) + " spheres with " + std::to_string(n_base) + " base spheres");
+  s.n_mobile = m;
+  const FileOrder order{static_cast<std::int64_t>(m), static_cast<std::int64_t>(n_base)};
+  s.positions.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+    s.positions[static_cast<std::size_t>(order.sphereId(static_cast<std::int64_t>(i)))] = in_file[i];
+  s.supports.resize(m);
+  for (std::size_t k = 0; k < m; ++k)
+    for (std::size_t slot = 0; slot < 3; ++slot) {
+      const std::int64_t index = file_supports[k][slot];
+      if (index < kUnstableId || index >= static_cast<std::int64_t>(n))
+        throw CheckpointError("checkpoint " + path + ": support " + std::to_string(index) + " of mobile sphere " +
+                              std::to_string(k) + " names no sphere");
+      s.supports[k][slot] = static_cast<int>(order.sphereId(index));
+    }
   return s;
 }
 

@@ -1,4 +1,4 @@
-// ConfigurationBuilder: packing ids → message ids, contact list, GenerationInfo.
+// ConfigurationBuilder: positions, supports and contacts in the message's ids, GenerationInfo.
 #include "arches/generator/ConfigurationBuilder.h"
 
 #include <algorithm>
@@ -36,13 +36,6 @@ v1::Configuration toConfiguration(const Packing& packing, const std::vector<Supp
   if (supports.size() != packing.mobileCount())
     throw std::invalid_argument("toConfiguration: " + std::to_string(supports.size()) + " support triples for " +
                                 std::to_string(packing.mobileCount()) + " mobile spheres");
-  const auto n_base = static_cast<int>(packing.baseCount());
-  const auto n_mobile = static_cast<int>(packing.mobileCount());
-  // Packing ids put the base first; the message puts mobile spheres first.
-  auto messageId = [&](int id) {
-    if (id < 0) return id;
-    return id < n_base ? n_mobile + id : id - n_base;
-  };
   v1::Configuration c;
   c.set_schema_version(kSchemaVersion);
   c.set_run_id(info.run_id);
@@ -53,22 +46,15 @@ v1::Configuration toConfiguration(const Packing& packing, const std::vector<Supp
   c.mutable_box()->set_periodic_x(true);
   c.mutable_box()->set_periodic_y(true);
   c.set_diameter(packing.sigma());
-  for (int i = n_base; i < n_base + n_mobile; ++i)
+  const auto n_mobile = static_cast<int>(packing.mobileCount());
+  const auto n_total = static_cast<int>(packing.size());
+  for (int i = 0; i < n_mobile; ++i)
     for (int k = 0; k < 3; ++k) c.add_positions(packing.position(i)[k]);
-  for (int i = 0; i < n_base; ++i)
+  for (int i = n_mobile; i < n_total; ++i)
     for (int k = 0; k < 3; ++k) c.add_base_positions(packing.position(i)[k]);
   for (const auto& s : supports)
-    for (int id : s) c.add_supports(messageId(id));
-  std::vector<std::pair<int, int>> pairs;
+    for (int id : s) c.add_supports(id);
   for (const auto& [a, b] : touchingPairs(packing, contact_distance)) {
-    const int ma = messageId(a), mb = messageId(b);
-    if (mb == kFloorId)
-      pairs.emplace_back(ma, mb);
-    else
-      pairs.emplace_back(std::min(ma, mb), std::max(ma, mb));
-  }
-  std::sort(pairs.begin(), pairs.end());
-  for (const auto& [a, b] : pairs) {
     c.add_contacts(a);
     c.add_contacts(b);
   }

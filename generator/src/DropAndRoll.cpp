@@ -88,8 +88,9 @@ void DropAndRoll::collectContacts(int self, const Vec3& p, std::vector<Contact>&
     if (r <= reach && r > 0) out.push_back({id, q, d / r});
   });
   if (p.z() - sigma_ / 2 <= tolerance_) out.push_back({kFloorId, Vec3(p.x(), p.y(), 0.0), Vec3::UnitZ()});
-  // Cell order depends on the history of insertions; sort so the NNLS sees a canonical order.
-  std::sort(out.begin(), out.end(), [](const Contact& a, const Contact& b) { return a.id < b.id; });
+  // Cell order depends on the history of insertions; sort so the NNLS sees the canonical order.
+  std::sort(out.begin(), out.end(),
+            [&](const Contact& a, const Contact& b) { return packing_.contactPrecedes(a.id, b.id); });
 }
 
 SupportIds DropAndRoll::supportsFrom(std::span<const Contact> contacts, const SupportForces& forces) const {
@@ -101,7 +102,7 @@ SupportIds DropAndRoll::supportsFrom(std::span<const Contact> contacts, const Su
   SupportIds ids{};
   for (int k = 0; k < 3; ++k)
     ids[static_cast<std::size_t>(k)] = contacts[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])].id;
-  std::sort(ids.begin(), ids.end());
+  std::sort(ids.begin(), ids.end(), [&](int a, int b) { return packing_.contactPrecedes(a, b); });
   return ids;
 }
 
@@ -202,7 +203,7 @@ DropAndRoll::Segment DropAndRoll::fall(int self, const Vec3& p, std::span<const 
       if (!t) return;
       // A sphere already touching is ignored only for a grazing touch at path length ≈ 0.
       if (*t < 0 || (*t <= tolerance_ && touching(id))) return;
-      if (*t < best || (*t == best && id < best_id)) best = *t, best_id = id, best_q = q;
+      if (*t < best || (*t == best && packing_.contactPrecedes(id, best_id))) best = *t, best_id = id, best_q = q;
     });
   }
   if (best >= budget) {
@@ -396,7 +397,8 @@ DropAndRoll::Segment DropAndRoll::roll(int self, const Vec3& p, std::span<const 
                                  : circleClosestApproach(path, q) - sigma_;
       if (deepest >= -kRoundOffDepth * sigma_) return;
     }
-    if (phi < best || (phi == best && best_id != kNoHit && id < best_id)) best = phi, best_id = id, best_q = q;
+    if (phi < best || (phi == best && best_id != kNoHit && packing_.contactPrecedes(id, best_id)))
+      best = phi, best_id = id, best_q = q;
   };
   const double reach = path.radius + sigma_ + tolerance_;
   // A sphere farther than ρ + σ from the circle's centre cannot meet the path; the margin keeps
@@ -454,7 +456,7 @@ DropAndRoll::Segment DropAndRoll::roll(int self, const Vec3& p, std::span<const 
 }
 
 TurnResult DropAndRoll::move(int id, double budget) {
-  if (id < 0 || static_cast<std::size_t>(id) >= packing_.size() || packing_.isBase(id))
+  if (!packing_.isMobile(id))
     throw std::invalid_argument("drop and roll: " + std::to_string(id) + " is not a mobile sphere id");
   if (!(budget > 0))
     throw std::invalid_argument("drop and roll: path budget " + std::to_string(budget) + " must be positive");

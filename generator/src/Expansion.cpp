@@ -12,7 +12,7 @@ void expand(Packing& packing, CellList& cells, double amplitude, double z_base) 
   if (!(std::isfinite(amplitude) && amplitude >= 0))
     throw InvalidGeometry("shaking amplitude " + std::to_string(amplitude) + " must be finite and non-negative");
   const double factor = 1 + amplitude;
-  for (std::size_t i = packing.baseCount(); i < packing.size(); ++i) {
+  for (std::size_t i = 0; i < packing.mobileCount(); ++i) {
     const int id = static_cast<int>(i);
     Vec3 p = packing.position(id);
     // Spheres below the origin (none with a base monolayer) are left where they are, so the

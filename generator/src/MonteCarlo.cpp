@@ -68,15 +68,14 @@ bool MonteCarlo::overlaps(int self, const Vec3& p) const {
 
 void MonteCarlo::syncCells() {
   if (!cells_stale_) return;
-  const std::size_t n_base = packing_.baseCount(), n_total = packing_.size();
-  for (std::size_t i = n_base; i < n_total; ++i)
-    cells_.move(static_cast<int>(i), packing_.position(static_cast<int>(i)));
+  const std::size_t n_mobile = packing_.mobileCount();
+  for (std::size_t i = 0; i < n_mobile; ++i) cells_.move(static_cast<int>(i), packing_.position(static_cast<int>(i)));
   cells_stale_ = false;
 }
 
 void MonteCarlo::buildNeighbours(double step) {
   syncCells();
-  const std::size_t n_base = packing_.baseCount(), n_mobile = packing_.mobileCount();
+  const std::size_t n_mobile = packing_.mobileCount();
   // The skin keeps rebuilds to one every one or two hundred sweeps at the adapted steps. The
   // scan stops at the contact shell plus twice the largest displacement, so a wider skin costs
   // little per trial; 0.45σ beat 0.3σ and 0.6σ on the dense presets (docs/shaking.md, "Cost").
@@ -87,7 +86,7 @@ void MonteCarlo::buildNeighbours(double step) {
   neighbours_.clear();
   reference_.resize(n_mobile);
   for (std::size_t m = 0; m < n_mobile; ++m) {
-    const int id = static_cast<int>(n_base + m);
+    const int id = static_cast<int>(m);
     const Vec3& p = packing_.position(id);
     reference_[m] = p;
     first_[m] = static_cast<std::uint32_t>(neighbours_.size());
@@ -149,7 +148,6 @@ SweepCount MonteCarlo::runSweep(Random& shared_random, double step, double tempe
   SweepCount count;
   const std::size_t n_mobile = packing_.mobileCount();
   if (n_mobile == 0) return count;
-  const auto n_base = static_cast<int>(packing_.baseCount());
   const auto n_mobile_real = static_cast<double>(n_mobile);
   const double floor_z = sigma_ / 2;
   const double width = 2 * step * sigma_;
@@ -187,7 +185,7 @@ SweepCount MonteCarlo::runSweep(Random& shared_random, double step, double tempe
       rebuild_due = listsStale();
     }
     const std::size_t self_mobile = mobile;
-    const int self = n_base + static_cast<int>(self_mobile);
+    const int self = static_cast<int>(self_mobile);
     const Vec3& old = packing_.position(self);
     const Vec3 d((random.uniform() - 0.5) * width, (random.uniform() - 0.5) * width, (random.uniform() - 0.5) * width);
     ++count.trials;
@@ -200,7 +198,7 @@ SweepCount MonteCarlo::runSweep(Random& shared_random, double step, double tempe
     // its list and position now, while this overlap test runs (random picks miss the cache).
     if (trial + 1 < n_mobile) {
       mobile = drawMobile();
-      __builtin_prefetch(&packing_.position(n_base + static_cast<int>(mobile)));
+      __builtin_prefetch(&packing_.position(static_cast<int>(mobile)));
       if (lists) __builtin_prefetch(neighbours_.data() + first_[mobile]);
     }
     if (!allowed) continue;

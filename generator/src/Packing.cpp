@@ -1,9 +1,15 @@
 // Packing: storage and periodic wrapping of sphere centres.
 #include "arches/generator/Packing.h"
 
+#include <limits>
+
 namespace arches::generator {
 
-Packing::Packing(PeriodicBox box, double sigma) : box_(box), sigma_(sigma) {
+Packing::Packing(PeriodicBox box, double sigma, std::size_t n_mobile)
+    : box_(box),
+      sigma_(sigma),
+      n_mobile_(n_mobile),
+      positions_(n_mobile, Vec3::Constant(std::numeric_limits<double>::quiet_NaN())) {
   if (!(std::isfinite(sigma) && sigma > 0))
     throw InvalidGeometry("sphere diameter σ = " + std::to_string(sigma) + " must be finite and positive");
   if (!(std::isfinite(box.lx) && box.lx >= 2 * sigma))
@@ -15,13 +21,6 @@ Packing::Packing(PeriodicBox box, double sigma) : box_(box), sigma_(sigma) {
 }
 
 int Packing::addBase(const Vec3& p) {
-  if (mobileCount() != 0) throw std::logic_error("Packing::addBase after mobile spheres were added");
-  positions_.push_back(box_.wrap(p));
-  ++n_base_;
-  return static_cast<int>(positions_.size() - 1);
-}
-
-int Packing::addMobile(const Vec3& p) {
   positions_.push_back(box_.wrap(p));
   return static_cast<int>(positions_.size() - 1);
 }

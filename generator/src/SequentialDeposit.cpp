@@ -60,14 +60,15 @@ std::string defaultRunId(const SequentialParameters& p) {
 DepositResult runSequentialDeposit(const SequentialParameters& params, const DepositProgress& progress,
                                    std::size_t progress_every) {
   check(params);
-  DepositResult result{Packing(params.box, params.sigma), {}, {}, 0, 0, 0, 0.0};
+  DepositResult result{Packing(params.box, params.sigma, params.n), {}, {}, 0, 0, 0, 0.0};
   Packing& packing = result.packing;
   result.base = buildBase(packing, params.base, deriveSeed(params.seed, kBaseStream));
   CellList cells(params.box, params.sigma);
   double top = 0;
-  for (std::size_t i = 0; i < packing.size(); ++i) {
-    cells.insert(static_cast<int>(i), packing.position(static_cast<int>(i)));
-    top = std::max(top, packing.position(static_cast<int>(i)).z());
+  for (std::size_t b = 0; b < packing.baseCount(); ++b) {
+    const int id = packing.baseId(b);
+    cells.insert(id, packing.position(id));
+    top = std::max(top, packing.position(id).z());
   }
   DropAndRoll engine(packing, cells, params.drop, deriveSeed(params.seed, kNudgeStream));
   Random drops(deriveSeed(params.seed, kDropStream));
@@ -76,7 +77,8 @@ DepositResult runSequentialDeposit(const SequentialParameters& params, const Dep
   for (std::size_t k = 0; k < params.n; ++k) {
     const double x = drops.uniform(0, params.box.lx);
     const double y = drops.uniform(0, params.box.ly);
-    const int id = packing.addMobile(Vec3(x, y, top + release));
+    const int id = static_cast<int>(k);
+    packing.setPosition(id, Vec3(x, y, top + release));
     cells.insert(id, packing.position(id));
     const TurnResult turn = engine.move(id);
     result.supports.push_back(turn.supports);

@@ -177,7 +177,7 @@ std::string csvRow(const CycleRecord& r) {
 
 ShakingRun::ShakingRun(const ShakingParameters& params)
     : params_(params),
-      packing_(params.initial.box, params.initial.sigma),
+      packing_(params.initial.box, params.initial.sigma, 0),
       cells_(params.initial.box, params.initial.sigma) {
   validate(params_);
   DepositResult deposit = runSequentialDeposit(params_.initial);
@@ -191,7 +191,7 @@ ShakingRun::ShakingRun(const ShakingParameters& params)
 }
 
 ShakingRun::ShakingRun(const ShakingParameters& params, const ShakingState& s)
-    : params_(params), packing_(s.box, s.sigma), cells_(s.box, s.sigma) {
+    : params_(params), packing_(s.box, s.sigma, s.n_mobile), cells_(s.box, s.sigma) {
   validate(params_);
   // Every parameter but the number of cycles must match: a run may be extended (or shortened)
   // by resuming it with another --cycles, and continues exactly as the longer run would have.
@@ -215,10 +215,10 @@ ShakingRun::ShakingRun(const ShakingParameters& params, const ShakingState& s)
     throw CheckpointError("checkpoint is at cycle " + std::to_string(s.cycle) + ", past this run's last cycle " +
                           std::to_string(params_.equilibrate + params_.cycles));
   for (std::size_t i = 0; i < s.positions.size(); ++i) {
-    if (i < s.n_base)
-      packing_.addBase(s.positions[i]);
+    if (i < s.n_mobile)
+      packing_.setPosition(static_cast<int>(i), s.positions[i]);
     else
-      packing_.addMobile(s.positions[i]);
+      packing_.addBase(s.positions[i]);
   }
   supports_ = s.supports;
   cycle_ = s.cycle;
@@ -244,7 +244,7 @@ ShakingState ShakingRun::state() const {
   s.mc_step = mc_step_;
   s.box = packing_.box();
   s.sigma = packing_.sigma();
-  s.n_base = packing_.baseCount();
+  s.n_mobile = packing_.mobileCount();
   s.positions = packing_.positions();
   s.supports = supports_;
   return s;

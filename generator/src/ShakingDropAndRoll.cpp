@@ -49,9 +49,7 @@ void ShakingDropAndRoll::clearSupports(int mobile, std::vector<SupportIds>& supp
   s = {kUnstableId, kUnstableId, kUnstableId};
 }
 
-double ShakingDropAndRoll::height(int mobile) const {
-  return packing_.position(mobile + static_cast<int>(packing_.baseCount())).z();
-}
+double ShakingDropAndRoll::height(int mobile) const { return packing_.position(mobile).z(); }
 
 void ShakingDropAndRoll::orderSweep() {
   // Bottom-up order, ties by id: the order is a parameter of the physics (docs/physics.md §2), so it
@@ -71,7 +69,6 @@ void ShakingDropAndRoll::requeue(int mobile) {
 
 ShakingDropAndRollReport ShakingDropAndRoll::run(std::vector<SupportIds>& supports, const TurnObserver& observer) {
   const std::size_t n_mobile = packing_.mobileCount();
-  const int n_base = static_cast<int>(packing_.baseCount());
   if (supports.size() != n_mobile)
     throw std::invalid_argument("drop and roll: " + std::to_string(supports.size()) + " support triples for " +
                                 std::to_string(n_mobile) + " mobile spheres");
@@ -98,9 +95,8 @@ ShakingDropAndRollReport ShakingDropAndRoll::run(std::vector<SupportIds>& suppor
     for (int m : current_) queued_[static_cast<std::size_t>(m)] = 0;
     ++report.sweeps;
     for (const int m : current_) {
-      const int id = m + n_base;
-      const Vec3 before = packing_.position(id);
-      const TurnResult turn = engine_.move(id, options_.path_budget);
+      const Vec3 before = packing_.position(m);
+      const TurnResult turn = engine_.move(m, options_.path_budget);
       ++report.turns;
       report.segments += static_cast<std::size_t>(turn.segments);
       report.path_length += turn.path_length;
@@ -108,9 +104,9 @@ ShakingDropAndRollReport ShakingDropAndRoll::run(std::vector<SupportIds>& suppor
       // onto the supports shifts the centre by up to ~2 tolerances, which would leave a resting
       // sphere's recorded contact beyond the tolerance. Shifts at rounding level must not count
       // (kMoveThreshold).
-      if ((packing_.position(id) - before).norm() > moved_threshold) {
+      if ((packing_.position(m) - before).norm() > moved_threshold) {
         // Everything resting on the mover has lost a support; it moves again in the next sweep.
-        auto& resting = dependents_[static_cast<std::size_t>(id)];
+        auto& resting = dependents_[static_cast<std::size_t>(m)];
         while (!resting.empty()) {
           const int d = resting.back();
           clearSupports(d, supports);  // removes d from `resting` too
@@ -122,7 +118,7 @@ ShakingDropAndRollReport ShakingDropAndRoll::run(std::vector<SupportIds>& suppor
         setSupports(m, turn.supports, supports);
       else
         requeue(m);
-      if (observer) observer(id, turn);
+      if (observer) observer(m, turn);
     }
   }
   report.unstable = 0;

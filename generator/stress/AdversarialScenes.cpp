@@ -143,10 +143,11 @@ Scene neighbourAtTolerance(Random& rng, double t, const DropAndRollOptions& opti
   Scene dry = s;
   const SceneOutcome full = runScene(dry, options, 1);
   dry.budget = std::max(1e-6, full.turn.path_length * rng.uniform());
-  Packing packing(dry.box, 1.0);
+  Packing packing(dry.box, 1.0, 1);
   CellList cells(dry.box, 1.0);
   for (const Vec3& q : dry.frozen) cells.insert(packing.addBase(q), q);
-  const int id = packing.addMobile(dry.mover);
+  const int id = 0;
+  packing.setPosition(id, dry.mover);
   cells.insert(id, packing.position(id));
   DropAndRoll engine(packing, cells, options, 1);
   engine.move(id, dry.budget);
@@ -238,13 +239,14 @@ Scene makeScene(Family family, Random& rng, double tolerance) {
 }
 
 SceneOutcome runScene(const Scene& scene, const DropAndRollOptions& options, std::uint64_t nudge_seed) {
-  Packing packing(scene.box, 1.0);
+  Packing packing(scene.box, 1.0, 1);
   CellList cells(scene.box, 1.0);
   for (const Vec3& q : scene.frozen) {
     const int id = packing.addBase(q);
     cells.insert(id, packing.position(id));
   }
-  const int id = packing.addMobile(scene.mover);
+  const int id = 0;
+  packing.setPosition(id, scene.mover);
   cells.insert(id, packing.position(id));
   DropAndRoll engine(packing, cells, options, nudge_seed);
   SceneOutcome out;

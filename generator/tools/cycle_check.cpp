@@ -96,7 +96,7 @@ int main(int argc, char** argv) {
           if (d >= limit) continue;
           if (!overlapping) ++overlaps;
           overlapping = true;
-          const auto& s = run.supports()[static_cast<std::size_t>(id) - packing.baseCount()];
+          const auto& s = run.supports()[static_cast<std::size_t>(id)];
           std::printf(
               "cycle %llu turn %zu: sphere %d (z %.6f) ends %.3g σ inside %d (z %.6f); status %d, %d segments, "
               "%d degenerate, path %.6g, supports %d %d %d\n",

@@ -1,4 +1,4 @@
-// Message conversion: id encoding (mobile first, base after, FLOOR), contacts, metadata.
+// Message conversion: ids as the packing's (mobile first, base after, FLOOR), contacts, metadata.
 #include <gtest/gtest.h>
 
 #include "arches/core/Ids.h"
@@ -10,16 +10,16 @@ using namespace arches;
 using namespace arches::generator;
 
 TEST(ConfigurationBuilder, EncodesIdsContactsAndInfo) {
-  Packing p(PeriodicBox{6, 6}, 1.0);
-  p.addBase(Vec3(1, 1, 0.5));                        // packing 0 -> message 2
-  p.addBase(Vec3(2, 1, 0.5));                        // packing 1 -> message 3 (touches base 0)
-  p.addMobile(Vec3(1.5, 1, 0.5 + std::sqrt(0.75)));  // packing 2 -> message 0
-  p.addMobile(Vec3(4, 4, 0.5));                      // packing 3 -> message 1, on the floor
+  Packing p(PeriodicBox{6, 6}, 1.0, 2);
+  p.setPosition(0, Vec3(1.5, 1, 0.5 + std::sqrt(0.75)));  // on both base spheres
+  p.setPosition(1, Vec3(4, 4, 0.5));                      // on the floor
+  EXPECT_EQ(p.addBase(Vec3(1, 1, 0.5)), 2);
+  EXPECT_EQ(p.addBase(Vec3(2, 1, 0.5)), 3);  // touches base 2
   RunInfo info;
   info.seed = 7;
   info.run_id = "r";
   info.parameters = {{"n", "2"}};
-  const std::vector<SupportIds> supports = {SupportIds{0, 1, kUnstableId}, SupportIds{kFloorId, kFloorId, kFloorId}};
+  const std::vector<SupportIds> supports = {SupportIds{2, 3, kUnstableId}, SupportIds{kFloorId, kFloorId, kFloorId}};
   EXPECT_THROW(toConfiguration(p, {supports[0]}, info, 1 + 1e-9), std::invalid_argument);
   auto c = toConfiguration(p, supports, info, 1 + 1e-9);
   EXPECT_EQ(c.schema_version(), arches::kSchemaVersion);

@@ -25,20 +25,23 @@ struct TurnOutcome {
 // One drop-and-roll turn of `mover` among fixed `neighbours` (6σ box, the shaking stage's
 // options, budget δ = 0.5σ as in the presets).
 TurnOutcome replayTurn(const std::vector<Vec3>& neighbours, const Vec3& mover) {
-  arches::generator::Packing packing(arches::PeriodicBox{6.0, 6.0}, 1.0);
+  arches::generator::Packing packing(arches::PeriodicBox{6.0, 6.0}, 1.0, 1);
   for (const Vec3& q : neighbours) packing.addBase(q);
-  const int id = packing.addMobile(mover);
+  const int id = 0;
+  packing.setPosition(id, mover);
   arches::CellList cells(packing.box(), packing.sigma());
-  for (std::size_t i = 0; i < packing.size(); ++i)
-    cells.insert(static_cast<int>(i), packing.position(static_cast<int>(i)));
+  for (std::size_t j = 0; j < neighbours.size(); ++j)
+    cells.insert(packing.baseId(j), packing.position(packing.baseId(j)));
+  cells.insert(id, packing.position(id));
   arches::generator::DropAndRollOptions options;
   options.resting_supports = arches::generator::RestingSupports::KeepAsFound;  // as in the shaking stage
   options.contact_tolerance = 1e-9;  // the tolerance of the runs these turns came from
   arches::generator::DropAndRoll engine(packing, cells, options, 1);
   TurnOutcome out;
   out.result = engine.move(id, 0.5);
-  for (int j = 0; j < id; ++j) {
-    out.distance_to.push_back(packing.box().minimumImage(packing.position(j) - packing.position(id)).norm());
+  for (std::size_t j = 0; j < neighbours.size(); ++j) {
+    out.distance_to.push_back(
+        packing.box().minimumImage(packing.position(packing.baseId(j)) - packing.position(id)).norm());
     out.closest = std::min(out.closest, out.distance_to.back());
   }
   for (int s : out.result.supports)

@@ -2,6 +2,7 @@
 // collinear supports, a vertical roll axis, the periodic seam, z ~ 1e4σ, neighbours at gaps
 // around the contact tolerance, and bounded path budgets.
 #include <cmath>
+#include <stdexcept>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -17,20 +18,26 @@ namespace {
 
 constexpr double kTol = 1e-9;
 
-// Frozen spheres (as base) plus one mover, with the engine wired to them.
+// Frozen spheres (as base, ids movers + k) plus up to `movers` mobile spheres, placed by drop()
+// as ids 0, 1, ..., with the engine wired to them.
 struct Scene {
   Packing packing;
   CellList cells;
   DropAndRoll engine;
-  explicit Scene(const std::vector<Vec3>& frozen, PeriodicBox box = PeriodicBox{6, 6}, std::uint64_t seed = 1)
-      : packing(box, 1.0), cells(box, 1.0), engine(packing, cells, DropAndRollOptions{kTol, 10000}, seed) {
+  int dropped = 0;
+  explicit Scene(const std::vector<Vec3>& frozen, PeriodicBox box = PeriodicBox{6, 6}, std::uint64_t seed = 1,
+                 std::size_t movers = 1)
+      : packing(box, 1.0, movers), cells(box, 1.0), engine(packing, cells, DropAndRollOptions{kTol, 10000}, seed) {
     for (const auto& q : frozen) {
       const int id = packing.addBase(q);
       cells.insert(id, packing.position(id));
     }
   }
+  int base(std::size_t k) const { return packing.baseId(k); }
   int drop(const Vec3& p) {
-    const int id = packing.addMobile(p);
+    if (static_cast<std::size_t>(dropped) == packing.mobileCount()) throw std::logic_error("Scene: no mover left");
+    const int id = dropped++;
+    packing.setPosition(id, p);
     cells.insert(id, packing.position(id));
     return id;
   }
@@ -46,7 +53,7 @@ void expectRestingWell(const Scene& s, int id, const TurnResult& r) {
   EXPECT_LT(p.y(), s.packing.box().ly);
   EXPECT_GE(p.z(), 0.5 - kTol);
   for (std::size_t j = 0; j < s.packing.size(); ++j) {
-    if (static_cast<int>(j) == id) continue;
+    if (static_cast<int>(j) == id || !s.packing.position(static_cast<int>(j)).allFinite()) continue;  // not dropped
     EXPECT_GE(s.packing.box().minimumImage(s.packing.position(static_cast<int>(j)) - p).norm(), 1 - kTol)
         << "overlap with " << j;
   }
@@ -91,7 +98,7 @@ TEST(DropAndRoll, RestsInAPocketAtTheExactHeight) {
   const int id = s.drop(Vec3(3.05, 2.98, 9));
   const auto r = s.engine.move(id);
   expectRestingWell(s, id, r);
-  EXPECT_EQ(r.supports, (SupportIds{0, 1, 2}));
+  EXPECT_EQ(r.supports, (SupportIds{s.base(0), s.base(1), s.base(2)}));
   EXPECT_NEAR(s.packing.position(id).z(), 0.5 + std::sqrt(2.0 / 3), 1e-14);
   EXPECT_NEAR(s.packing.position(id).x(), 3, 1e-14);
 }
@@ -105,7 +112,7 @@ TEST(DropAndRoll, ExactlyOnTopOfASphereRollsOff) {
     EXPECT_EQ(r.supports[0], kFloorId);
     // Fall to its top (10.5), then a quarter turn to its equator, which is at floor height.
     EXPECT_NEAR(r.path_length, 10.5 + M_PI / 2, 1e-12);
-    const Vec3 d = s.packing.position(id) - s.packing.position(0);
+    const Vec3 d = s.packing.position(id) - s.packing.position(s.base(0));
     EXPECT_NEAR(std::hypot(d.x(), d.y()), 1.0, 1e-12);
   }
 }
@@ -140,7 +147,7 @@ TEST(DropAndRoll, TangentHitDoesNotStopTheFall) {
 
 TEST(DropAndRoll, CollinearSupportsAreNotARestingPlace) {
   // A touching row of three: a sphere landing on it can never be stable on the three.
-  Scene s({Vec3(2, 3, 0.5), Vec3(3, 3, 0.5), Vec3(4, 3, 0.5)});
+  Scene s({Vec3(2, 3, 0.5), Vec3(3, 3, 0.5), Vec3(4, 3, 0.5)}, PeriodicBox{6, 6}, 1, 4);
   for (double dx : {0.0, 0.3, 0.5, 0.7}) {
     const int id = s.drop(Vec3(2.5 + dx, 3.0, 9));
     const auto r = s.engine.move(id);
@@ -150,7 +157,7 @@ TEST(DropAndRoll, CollinearSupportsAreNotARestingPlace) {
 
 TEST(DropAndRoll, VerticalRollAxisFromAStack) {
   // A stack of two frozen spheres: the mover can touch both with their axis vertical.
-  Scene s({Vec3(3, 3, 0.5), Vec3(3, 3, 1.5)});
+  Scene s({Vec3(3, 3, 0.5), Vec3(3, 3, 1.5)}, PeriodicBox{6, 6}, 1, 3);
   for (double dx : {0.2, 0.999999, 1.0 - 1e-12}) {
     const int id = s.drop(Vec3(3 + dx, 3, 9));
     const auto r = s.engine.move(id);
@@ -169,7 +176,7 @@ TEST(DropAndRoll, PocketAcrossThePeriodicSeam) {
     const int id = s.drop(Vec3(centre.x() + 0.02, centre.y() - 0.01, 9));
     const auto r = s.engine.move(id);
     expectRestingWell(s, id, r);
-    EXPECT_EQ(r.supports, (SupportIds{0, 1, 2}));
+    EXPECT_EQ(r.supports, (SupportIds{s.base(0), s.base(1), s.base(2)}));
     EXPECT_NEAR(s.packing.position(id).z(), 0.5 + std::sqrt(2.0 / 3), 1e-13);
   }
 }
@@ -178,12 +185,13 @@ TEST(DropAndRoll, LargeHeights) {
   // A pocket of frozen spheres 1e4σ up: the engine's geometry is translation invariant.
   auto q = pocket(3, 3);
   for (auto& v : q) v.z() += 1e4;
-  Scene s(q);
+  Scene s(q, PeriodicBox{6, 6}, 1, 2);
   const int id = s.drop(Vec3(3.1, 3.05, 1e4 + 20));
   const auto r = s.engine.move(id);
   ASSERT_EQ(r.status, TurnStatus::Stable);
-  EXPECT_EQ(r.supports, (SupportIds{0, 1, 2}));
-  for (int k = 0; k < 3; ++k) EXPECT_NEAR((s.packing.position(id) - s.packing.position(k)).norm(), 1, 1e-11);
+  EXPECT_EQ(r.supports, (SupportIds{s.base(0), s.base(1), s.base(2)}));
+  for (std::size_t k = 0; k < 3; ++k)
+    EXPECT_NEAR((s.packing.position(id) - s.packing.position(s.base(k))).norm(), 1, 1e-11);
   // Missing the pocket entirely: a fall of 1e4σ to the floor.
   const int far = s.drop(Vec3(0.3, 0.2, 1e4 + 5));
   const auto f = s.engine.move(far);
@@ -192,7 +200,7 @@ TEST(DropAndRoll, LargeHeights) {
 }
 
 TEST(DropAndRoll, NeighboursAtGapsAroundTheTolerance) {
-  // The mover starts touching sphere 0 at different gaps around the tolerance from sphere 1
+  // The mover starts touching base sphere 0 at different gaps around the tolerance from base 2
   // (the configuration of the 0.13σ-overlap bug: supports far apart, a neighbour just outside
   // the tolerance). Whatever the gap, the turn must end without overlap.
   for (double gap : {0.0, 0.5e-9, 1e-9, 1.5e-9, 3e-9, 1e-7}) {
@@ -201,12 +209,13 @@ TEST(DropAndRoll, NeighboursAtGapsAroundTheTolerance) {
       // Start on the two-sphere circle of 0 and 1, just above the midpoint line, offset toward 2.
       const double rho = std::sqrt(1 - spread * spread / 4);
       const Vec3 start(3, 3 + 0.3 * rho, 0.5 + std::sqrt(std::max(0.0, rho * rho - 0.09 * rho * rho)));
-      const Vec3 q2 = s.packing.position(2);
-      // Move sphere 2 so that it sits at exactly 1 + gap from the start point.
+      const int third = s.base(2);
+      const Vec3 q2 = s.packing.position(third);
+      // Move base sphere 2 so that it sits at exactly 1 + gap from the start point.
       const Vec3 dir = (q2 - start).normalized();
       const Vec3 placed = start + (1 + gap) * dir;
-      s.packing.setPosition(2, placed);
-      s.cells.move(2, s.packing.position(2));
+      s.packing.setPosition(third, placed);
+      s.cells.move(third, s.packing.position(third));
       const int id = s.drop(start);
       const auto r = s.engine.move(id);
       expectRestingWell(s, id, r);
@@ -239,7 +248,7 @@ TEST(DropAndRoll, BoundedBudgetIsCarriedAcrossSegments) {
 TEST(DropAndRoll, RollsOnNeighboursThatAreThemselvesUnstable) {
   // Two mobile spheres: the lower one is left mid-air (not stable); the upper one lands on it
   // and rolls off, and the lower one then completes its own fall.
-  Scene s({});
+  Scene s({}, PeriodicBox{6, 6}, 1, 2);
   const int low = s.drop(Vec3(3, 3, 5));
   const int high = s.drop(Vec3(3.3, 3, 9));
   const auto h = s.engine.move(high);
@@ -252,14 +261,15 @@ TEST(DropAndRoll, RollsOnNeighboursThatAreThemselvesUnstable) {
 
 TEST(DropAndRoll, RejectsBadArguments) {
   Scene s(pocket(3, 3));
-  EXPECT_THROW(s.engine.move(0), std::invalid_argument);  // a base sphere
+  EXPECT_THROW(s.engine.move(s.base(0)), std::invalid_argument);  // a base sphere
   const int id = s.drop(Vec3(1, 1, 3));
   EXPECT_THROW(s.engine.move(id, 0.0), std::invalid_argument);
-  EXPECT_THROW(s.engine.move(id + 1), std::invalid_argument);
-  Packing p(PeriodicBox{6, 6}, 1.0);
+  EXPECT_THROW(s.engine.move(-1), std::invalid_argument);
+  EXPECT_THROW(s.engine.move(static_cast<int>(s.packing.size())), std::invalid_argument);
+  Packing p(PeriodicBox{6, 6}, 1.0, 0);
   CellList c(PeriodicBox{6, 6}, 1.0);
   EXPECT_THROW(DropAndRoll(p, c, DropAndRollOptions{0.0, 10}, 1), InvalidGeometry);
-  EXPECT_THROW(Packing(PeriodicBox{1.5, 6}, 1.0), InvalidGeometry);
+  EXPECT_THROW(Packing(PeriodicBox{1.5, 6}, 1.0, 0), InvalidGeometry);
 }
 
 TEST(DropAndRoll, FuzzNearDegenerateSupportTriples) {

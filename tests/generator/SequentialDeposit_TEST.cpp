@@ -45,16 +45,17 @@ TEST(SequentialStress, InvariantsAfterEveryDrop) {
   const double tol = 1e-9;
   std::size_t drops = 0;
   for (const auto& c : cases) {
-    Packing packing(c.box, 1.0);
+    Packing packing(c.box, 1.0, c.n);
     buildBase(packing, BaseOptions{c.base, 1000}, c.seed);
     CellList cells(c.box, 1.0);
-    for (std::size_t i = 0; i < packing.size(); ++i)
-      cells.insert(static_cast<int>(i), packing.position(static_cast<int>(i)));
+    for (std::size_t b = 0; b < packing.baseCount(); ++b)
+      cells.insert(packing.baseId(b), packing.position(packing.baseId(b)));
     DropAndRoll engine(packing, cells, DropAndRollOptions{tol, 10000}, c.seed);
     Random rng(c.seed + 100);
     double top = 0.5;
     for (std::size_t k = 0; k < c.n; ++k, ++drops) {
-      const int id = packing.addMobile(Vec3(rng.uniform(0, c.box.lx), rng.uniform(0, c.box.ly), top + 1));
+      const int id = static_cast<int>(k);
+      packing.setPosition(id, Vec3(rng.uniform(0, c.box.lx), rng.uniform(0, c.box.ly), top + 1));
       cells.insert(id, packing.position(id));
       const TurnResult r = engine.move(id);
       const Vec3& p = packing.position(id);

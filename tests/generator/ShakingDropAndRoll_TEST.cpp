@@ -13,12 +13,16 @@ namespace {
 
 constexpr SupportIds kFree{kUnstableId, kUnstableId, kUnstableId};
 
-// Spheres in an empty 6σ box (no base), the cell list holding them.
+// n mobile spheres in an empty 6σ box (no base), placed by add() as ids 0, 1, ..., the cell list
+// holding them.
 struct Scene {
-  Packing packing{PeriodicBox{6.0, 6.0}, 1.0};
-  CellList cells{PeriodicBox{6.0, 6.0}, 1.0};
+  explicit Scene(std::size_t n) : packing(PeriodicBox{6.0, 6.0}, 1.0, n), cells(PeriodicBox{6.0, 6.0}, 1.0) {}
+  Packing packing;
+  CellList cells;
+  int added = 0;
   int add(const Vec3& p) {
-    const int id = packing.addMobile(p);
+    const int id = added++;
+    packing.setPosition(id, p);
     cells.insert(id, packing.position(id));
     return id;
   }
@@ -37,7 +41,7 @@ std::vector<int> firstSweepTurns(Scene& scene, std::vector<SupportIds> supports,
 }  // namespace
 
 TEST(ShakingDropAndRoll, SweepsGoBottomUp) {
-  Scene scene;
+  Scene scene(3);
   const int low = scene.add({1, 1, 3}), high = scene.add({4, 4, 5}), middle = scene.add({1, 4, 4});
   ShakingDropAndRollOptions o;
   o.path_budget = 0.1;
@@ -47,7 +51,7 @@ TEST(ShakingDropAndRoll, SweepsGoBottomUp) {
 TEST(ShakingDropAndRoll, ASphereThatLostItsSupportWaitsForTheNextSweep) {
   // `top` rests (as recorded) on `bottom`; `bottom` falls first, so `top` loses its support.
   // `other` is a free sphere whose height puts it between the two in the bottom-up order.
-  Scene scene;
+  Scene scene(3);
   const int bottom = scene.add({1, 1, 2});
   scene.add({1, 1, 3});  // top, touching bottom from above
   const int other = scene.add({4, 4, 2.5});
@@ -58,7 +62,7 @@ TEST(ShakingDropAndRoll, ASphereThatLostItsSupportWaitsForTheNextSweep) {
 }
 
 TEST(ShakingDropAndRoll, ATurnMovesAtMostThePathBudgetWhateverTheHeight) {
-  Scene scene;
+  Scene scene(1);
   const int id = scene.add({2, 2, 5});
   DropAndRoll engine(scene.packing, scene.cells, DropAndRollOptions{}, 5);
   ShakingDropAndRollOptions o;

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -78,7 +79,7 @@ Collected runAll(ShakingRun& run, std::uint64_t until = ~0ull) {
 
 double potentialEnergy(const Packing& p) {
   double e = 0;
-  for (std::size_t i = p.baseCount(); i < p.size(); ++i) e += p.position(static_cast<int>(i)).z();
+  for (std::size_t i = 0; i < p.mobileCount(); ++i) e += p.position(static_cast<int>(i)).z();
   return e;
 }
 
@@ -275,6 +276,39 @@ TEST(Shaking, CheckpointRejectsOtherParametersAndDamage) {
   EXPECT_THROW(loadCheckpoint(scratch("missing.ckpt").string()), CheckpointError);
 }
 
+TEST(Shaking, CheckpointFileKeepsTheBaseFirstLayout) {
+  // The file lists the base spheres first and numbers the spheres in that order (base 0..B-1,
+  // mobile B..), as checkpoints always have; ShakingState holds sphere ids (mobile first).
+  ShakingState s;
+  s.box = PeriodicBox{6, 6};
+  s.n_mobile = 2;
+  s.positions = {Vec3(1, 1, 1.5), Vec3(2, 1, 2.5), Vec3(1.5, 1, 0.5)};  // mobile 0, 1, base 2
+  s.supports = {SupportIds{kFloorId, 2, 1}, SupportIds{kUnstableId, kUnstableId, kUnstableId}};
+  const auto path = scratch("layout.ckpt").string();
+  saveCheckpoint(path, s);
+  const ShakingState back = loadCheckpoint(path);
+  EXPECT_EQ(back.n_mobile, 2u);
+  EXPECT_EQ(back.positions, s.positions);
+  EXPECT_EQ(back.supports, s.supports);
+  // The file's tail: positions (3 × 24 bytes), the support count, supports (2 × 24), end marker.
+  const std::string bytes = slurp(path);
+  auto word = [&](std::size_t from_end) {
+    std::uint64_t v = 0;
+    const std::size_t at = bytes.size() - from_end;
+    for (int k = 0; k < 8; ++k)
+      v |= static_cast<std::uint64_t>(static_cast<unsigned char>(bytes[at + static_cast<std::size_t>(k)])) << (8 * k);
+    return v;
+  };
+  const std::size_t supports_end = 8, supports_start = supports_end + 48, positions_start = supports_start + 8 + 72;
+  const std::vector<std::int64_t> file_supports = {-1, 0, 2, -2, -2, -2};
+  for (std::size_t k = 0; k < 6; ++k)
+    EXPECT_EQ(static_cast<std::int64_t>(word(supports_start - 8 * k)), file_supports[k]) << "support slot " << k;
+  const std::vector<double> file_positions = {1.5, 1, 0.5, 1, 1, 1.5, 2, 1, 2.5};
+  for (std::size_t k = 0; k < 9; ++k)
+    EXPECT_EQ(std::bit_cast<double>(word(positions_start - 8 * k)), file_positions[k]) << "coordinate " << k;
+  EXPECT_EQ(word(positions_start + 16), 1u);  // n_base
+}
+
 // docs/physics.md §2: arches (α > 0) come from spheres rolling on still-unstable neighbours with a
 // bounded path; with δ = ∞ each sphere settles fully in its turn, bottom-up, which is a
 // sequential deposit. That limit holds when the expansion leaves gaps between the spheres (no
@@ -356,7 +390,7 @@ TEST(MonteCarlo, CompressionAdaptsTheStepAndCreatesNoOverlap) {
   EXPECT_NEAR(r.last_acceptance, 0.4, 0.12);
   EXPECT_LT(r.final_step, 0.4);
   EXPECT_LT(potentialEnergy(packing), expanded) << "gravity at low temperature compacts";
-  for (std::size_t i = packing.baseCount(); i < packing.size(); ++i) {
+  for (std::size_t i = 0; i < packing.mobileCount(); ++i) {
     const int id = static_cast<int>(i);
     EXPECT_FALSE(mc.overlaps(id, packing.position(id)));
     EXPECT_GE(packing.position(id).z(), packing.sigma() / 2);
@@ -395,7 +429,7 @@ TEST(MonteCarlo, VerletListScanDecidesExactlyAsTheCellList) {
   EXPECT_GT(count.accepted, count.trials / 10) << "the test needs moves that are accepted";
   EXPECT_LT(count.accepted, count.trials) << "and moves that are rejected";
   std::size_t crossings = 0;
-  for (std::size_t i = deposit.packing.baseCount(); i < deposit.packing.size(); ++i) {
+  for (std::size_t i = 0; i < deposit.packing.mobileCount(); ++i) {
     const int id = static_cast<int>(i);
     ASSERT_EQ(with_lists.position(id), with_cells.position(id)) << "sphere " << id;
     const Vec3 moved = with_lists.position(id) - deposit.packing.position(id);
@@ -425,17 +459,17 @@ TEST(MonteCarlo, MetropolisDecisionIsExactlyTheExpComparison) {
 }
 
 TEST(Expansion, StretchesHeightsAboveTheBasePlaneOnly) {
-  Packing packing({4, 4}, 1.0);
-  packing.addBase({1, 1, 0.5});
-  packing.addMobile({1, 1, 1.5});
-  packing.addMobile({2.5, 1, 3.0});
+  Packing packing({4, 4}, 1.0, 2);
+  packing.setPosition(0, {1, 1, 1.5});
+  packing.setPosition(1, {2.5, 1, 3.0});
+  const int base = packing.addBase({1, 1, 0.5});
   CellList cells(packing.box(), 1.0);
   for (int i = 0; i < 3; ++i) cells.insert(i, packing.position(i));
   expand(packing, cells, 0.5, expansionOrigin(packing));
-  EXPECT_DOUBLE_EQ(packing.position(0).z(), 0.5);
-  EXPECT_DOUBLE_EQ(packing.position(1).z(), 2.0);
-  EXPECT_DOUBLE_EQ(packing.position(2).z(), 4.25);
-  EXPECT_DOUBLE_EQ(packing.position(2).x(), 2.5);
+  EXPECT_DOUBLE_EQ(packing.position(base).z(), 0.5);
+  EXPECT_DOUBLE_EQ(packing.position(0).z(), 2.0);
+  EXPECT_DOUBLE_EQ(packing.position(1).z(), 4.25);
+  EXPECT_DOUBLE_EQ(packing.position(1).x(), 2.5);
   EXPECT_THROW(expand(packing, cells, -0.1, 0.5), InvalidGeometry);
   EXPECT_THROW(expand(packing, cells, std::nan(""), 0.5), InvalidGeometry);
 }

@@ -33,7 +33,8 @@ struct BaseReport {
   double coverage = 0;           // area fraction of the discs on the floor
 };
 
-// Adds the base spheres to an empty packing (throws std::logic_error if it holds spheres).
+// Adds the base spheres (ids N, N+1, ... in the order placed) to a packing that has none yet
+// (throws std::logic_error otherwise).
 BaseReport buildBase(Packing& packing, const BaseOptions& options, std::uint64_t seed);
 
 // True if some point of the floor plane lies at distance >= σ from every base centre (a sphere

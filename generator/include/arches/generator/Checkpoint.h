@@ -2,6 +2,11 @@
 // supports, cycle and sample counters, the adapted Monte Carlo step) plus the byte lengths of
 // the output files at that moment, so a resumed run rewrites exactly what an uninterrupted one
 // would. Per-cycle random streams are derived from (seed, cycle), so no generator state is stored.
+//
+// The file (format 1) lists the base spheres before the mobile ones and numbers the spheres in
+// that order (base 0 .. B-1, mobile B .. B+N-1), an order fixed by the checkpoints already
+// written; saveCheckpoint and loadCheckpoint convert between it and the sphere ids of
+// ShakingState, so nothing else sees it.
 #pragma once
 
 #include <cstdint>
@@ -28,9 +33,9 @@ struct ShakingState {
   double mc_step = 0;
   PeriodicBox box;
   double sigma = 1;
-  std::uint64_t n_base = 0;
-  std::vector<Vec3> positions;       // packing order: base, then mobile
-  std::vector<SupportIds> supports;  // one per mobile sphere, packing ids
+  std::uint64_t n_mobile = 0;
+  std::vector<Vec3> positions;       // by sphere id: mobile 0 .. N-1, then base N .. N+B-1
+  std::vector<SupportIds> supports;  // one per mobile sphere, sphere ids
 };
 
 // Writes to path + ".tmp" and renames, so a crash never leaves a half-written checkpoint.

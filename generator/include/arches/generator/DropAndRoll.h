@@ -64,7 +64,8 @@ enum class TurnStatus {
                     // that enters no other contact (reported as unstable; rare, see docs/numerics.md)
 };
 
-using SupportIds = std::array<int, 3>;  // sphere ids, or {kFloorId ×3}, or {kUnstableId ×3}
+// Sphere ids in Packing::contactPrecedes order, or {kFloorId ×3}, or {kUnstableId ×3}.
+using SupportIds = std::array<int, 3>;
 
 struct TurnResult {
   TurnStatus status = TurnStatus::SegmentLimit;
@@ -86,7 +87,8 @@ class DropAndRoll {
   // Moves mobile sphere `id` along at most `budget` of path length.
   TurnResult move(int id, double budget = std::numeric_limits<double>::infinity());
 
-  // Every sphere (and the floor) within the contact tolerance of point p, excluding `self`.
+  // Every sphere (and the floor) within the contact tolerance of point p, excluding `self`, in
+  // Packing::contactPrecedes order.
   std::vector<Contact> contactsAt(int self, const Vec3& p) const;
   // Three-contact stability test at the sphere's current position: its supports, or kUnstableId ×3.
   SupportIds supportsOf(int id) const;

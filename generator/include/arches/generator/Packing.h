@@ -1,7 +1,8 @@
 // The state every generator stage works on: a periodic-in-(x, y) box, σ, and sphere centres.
-// Base spheres come first (packing ids 0 .. n_base-1, frozen), mobile spheres follow; the
-// message's id space (arches/core/Ids.h) puts the mobile spheres first, and
-// ConfigurationBuilder is the one place that maps one onto the other.
+// Sphere ids are the message's (arches/core/Ids.h) from the start: the number N of mobile spheres
+// is fixed at construction, so mobile spheres are 0 .. N-1 and the frozen base spheres, appended
+// by addBase, are N .. N+B-1. One positions vector indexed by id serves every stage and the
+// output alike; nothing maps ids.
 #pragma once
 
 #include <cmath>
@@ -19,22 +20,37 @@ class Packing {
  public:
   // Throws InvalidGeometry unless σ > 0 and both box sides are at least 2σ (below that a
   // sphere could touch two periodic images of one neighbour, which minimum image cannot express).
-  Packing(PeriodicBox box, double sigma);
+  // The n_mobile mobile spheres have no position (NaN) until setPosition places them: the
+  // sequential deposit places them one at a time, and a sphere not yet placed is in no cell list.
+  Packing(PeriodicBox box, double sigma, std::size_t n_mobile);
 
   const PeriodicBox& box() const { return box_; }
   double sigma() const { return sigma_; }
 
   std::size_t size() const { return positions_.size(); }
-  std::size_t baseCount() const { return n_base_; }
-  std::size_t mobileCount() const { return positions_.size() - n_base_; }
-  bool isBase(int id) const { return id >= 0 && static_cast<std::size_t>(id) < n_base_; }
+  std::size_t mobileCount() const { return n_mobile_; }
+  std::size_t baseCount() const { return positions_.size() - n_mobile_; }
+  // One unsigned comparison, false for the negative ids too.
+  bool isMobile(int id) const { return static_cast<unsigned>(id) < n_mobile_; }
+  bool isBase(int id) const {
+    return id >= 0 && static_cast<std::size_t>(id) >= n_mobile_ && static_cast<std::size_t>(id) < positions_.size();
+  }
+  int baseId(std::size_t j) const { return static_cast<int>(n_mobile_ + j); }
+
+  // The order in which the generator lists a sphere's contacts (the order the support-force
+  // balance sees them) and its supports: the floor, then the base spheres, then the mobile
+  // spheres, each by id. It is part of what a seed produces: the balance's rounding, the choice
+  // among equal forces and equal event times, and the support triples written out follow it.
+  bool contactPrecedes(int a, int b) const {
+    const bool mobile_a = isMobile(a), mobile_b = isMobile(b);
+    return mobile_a != mobile_b ? mobile_b : a < b;
+  }
 
   const Vec3& position(int id) const { return positions_[static_cast<std::size_t>(id)]; }
-  const std::vector<Vec3>& positions() const { return positions_; }
+  const std::vector<Vec3>& positions() const { return positions_; }  // by id
 
-  // Base spheres may only be added before the first mobile sphere (ids stay contiguous).
+  // Appends a base sphere (wrapped into the box); returns its id, N + (base spheres before it).
   int addBase(const Vec3& p);
-  int addMobile(const Vec3& p);
   // Stores p wrapped into [0, lx) × [0, ly).
   void setPosition(int id, const Vec3& p);
   // For callers that already hold p inside the box (the Monte Carlo inner loop): no wrap.
@@ -43,8 +59,8 @@ class Packing {
  private:
   PeriodicBox box_;
   double sigma_;
-  std::size_t n_base_ = 0;
-  std::vector<Vec3> positions_;
+  std::size_t n_mobile_;
+  std::vector<Vec3> positions_;  // mobile spheres 0 .. N-1, then base spheres
 };
 
 }  // namespace arches::generator

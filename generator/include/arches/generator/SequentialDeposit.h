@@ -1,6 +1,7 @@
 // The sequential deposit: N spheres dropped one at a time from just above the packing at random
 // (x, y), each falling and rolling (unbounded path) to rest on three supports or the floor.
-// No sphere moves once another is dropped, so no mutual stabilisation is possible.
+// No sphere moves once another is dropped, so no mutual stabilisation is possible. The k-th
+// sphere dropped is mobile sphere k; the base spheres, built first, are N .. N+B-1.
 #pragma once
 
 #include <cstddef>
@@ -33,7 +34,7 @@ struct SequentialParameters {
 
 struct DepositResult {
   Packing packing;
-  std::vector<SupportIds> supports;  // one per mobile sphere, packing ids
+  std::vector<SupportIds> supports;  // one per mobile sphere, by id
   BaseReport base;
   std::size_t unstable = 0;    // spheres that hit the segment limit
   std::size_t segments = 0;    // analytic segments over the whole deposit

@@ -43,7 +43,7 @@ class ShakingDropAndRoll {
   // engine must act on `packing` (and its cell list).
   ShakingDropAndRoll(Packing& packing, DropAndRoll& engine, ShakingDropAndRollOptions options);
 
-  // supports: one triple per mobile sphere (mobile index = packing id − baseCount), packing ids;
+  // supports: one triple per mobile sphere, by id;
   // entries equal to kUnstableId ×3 are the spheres to move, the others are taken as resting on
   // the listed supports. On return every entry holds the sphere's supports or kUnstableId ×3.
   ShakingDropAndRollReport run(std::vector<SupportIds>& supports, const TurnObserver& observer = {});
@@ -55,7 +55,7 @@ class ShakingDropAndRoll {
   Packing& packing_;
   DropAndRoll& engine_;
   ShakingDropAndRollOptions options_;
-  // dependents_[j]: mobile indices of the spheres resting on packing id j (reverse supports).
+  // dependents_[j]: ids of the mobile spheres resting on sphere j (reverse supports).
   std::vector<std::vector<int>> dependents_;
   double height(int mobile) const;
   // Puts current_ in bottom-up order by height, ties by id.
