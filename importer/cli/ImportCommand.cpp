@@ -31,11 +31,12 @@ std::string reportLine(const ParticleFrame& frame, const ImportReport& r) {
   char buffer[512];
   std::snprintf(buffer, sizeof buffer,
                 "{\"frame\": %zu, \"timestep\": %lld, \"n_mobile\": %zu, \"n_base\": %zu, \"contacts\": %zu, "
-                "\"floor_contacts\": %zu, \"on_floor\": %zu, \"balanced\": %zu, \"friction_held\": %zu, "
+                "\"floor_contacts\": %zu, \"mobile_sphere_contacts\": %.4f, \"on_floor\": %zu, \"balanced\": %zu, "
+                "\"friction_held\": %zu, "
                 "\"friction_held_on_two_or_fewer\": %zu, \"rattlers\": %zu, \"listed_not_touching\": %zu, "
                 "\"max_overlap\": %.3g}",
                 frame.index, static_cast<long long>(frame.timestep), r.n_mobile, r.n_base, r.contacts, r.floor_contacts,
-                r.supports.floor, r.supports.balanced, r.supports.friction_held,
+                r.mobile_sphere_contacts, r.supports.floor, r.supports.balanced, r.supports.friction_held,
                 r.supports.friction_held_with_two_or_fewer, r.supports.rattlers, r.listed_not_touching, r.max_overlap);
   return buffer;
 }

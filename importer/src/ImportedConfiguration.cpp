@@ -152,6 +152,10 @@ v1::Configuration importFrame(const ParticleFrame& frame, const ContactFrame* co
   }
   std::sort(contacts.begin(), contacts.end());
   report.contacts = contacts.size();
+  std::size_t mobile_ends = 0;
+  for (const auto& [a, b] : contacts)
+    if (b != kFloorId) mobile_ends += (a < n_mobile) + (b < n_mobile);
+  report.mobile_sphere_contacts = static_cast<double>(mobile_ends) / static_cast<double>(n_mobile);
 
   const InferredSupports inferred = inferSupports(centres, n_mobile, box, contacts, options.friction);
   report.supports = inferred.counts;

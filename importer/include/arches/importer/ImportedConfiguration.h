@@ -32,6 +32,9 @@ struct ImportOptions {
 
 struct ImportReport {
   std::size_t n_mobile = 0, n_base = 0, contacts = 0, floor_contacts = 0;
+  // Touching spheres (mobile or base, the floor not counted) per mobile sphere: the ⟨Z⟩ a DEM code's
+  // contact count (LAMMPS `compute contact/atom`) gives for the same spheres.
+  double mobile_sphere_contacts = 0;
   std::size_t listed_not_touching = 0;  // contact-dump pairs farther apart than touching
   double max_overlap = 0;               // largest (rᵢ + rⱼ − d)/(rᵢ + rⱼ) found
   SupportCounts supports;
