@@ -23,13 +23,6 @@ std::string num(double v) {
 
 const char* policyName(FrictionPolicy p) { return p == FrictionPolicy::Exclude ? "exclude" : "nearest"; }
 
-// x into [0, L): one shift for the usual few-box offsets, fmod beyond.
-double wrapInto(double x, double l) {
-  double w = x - l * std::floor(x / l);
-  if (w >= l) w = 0;  // −tiny + L rounds to L
-  return w;
-}
-
 }  // namespace
 
 v1::Configuration importFrame(const ParticleFrame& frame, const ContactFrame* contact_frame,
@@ -66,6 +59,7 @@ v1::Configuration importFrame(const ParticleFrame& frame, const ContactFrame* co
   message_id.reserve(atoms.size());
   for (std::int32_t i = 0; i < n_total; ++i) message_id[atoms[static_cast<std::size_t>(i)]->id] = i;
 
+  const PeriodicBox box{lx, ly, frame.box.periodic[0], frame.box.periodic[1]};
   std::vector<Vec3> centres(atoms.size());
   std::vector<double> radius(atoms.size());
   double max_radius = 0, mobile_diameter_sum = 0;
@@ -75,15 +69,13 @@ v1::Configuration importFrame(const ParticleFrame& frame, const ContactFrame* co
     radius[k] = radiusOf(a);
     max_radius = std::max(max_radius, radius[k]);
     if (i < n_mobile) mobile_diameter_sum += 2 * radius[k];
-    Vec3 p(a.position.x() - frame.box.lo[0], a.position.y() - frame.box.lo[1], a.position.z() - floor_z);
-    const double side[2] = {lx, ly};
+    Vec3 p =
+        box.wrap(Vec3(a.position.x() - frame.box.lo[0], a.position.y() - frame.box.lo[1], a.position.z() - floor_z));
     for (int d = 0; d < 2; ++d) {
-      if (frame.box.periodic[d]) {
-        p[d] = wrapInto(p[d], side[d]);
-      } else if (p[d] < 0 || p[d] > side[d]) {
+      const bool periodic = d == 0 ? box.periodic_x : box.periodic_y;
+      if (!periodic && (p[d] < 0 || p[d] > (d == 0 ? lx : ly)))
         fail("atom " + std::to_string(a.id) + " lies outside the box in " + (d == 0 ? "x" : "y") +
              ", which is not periodic");
-      }
     }
     if (i < n_mobile && p.z() < radius[k] * (1 - options.overlap_tolerance))
       fail("atom " + std::to_string(a.id) + " (centre " + num(a.position.z()) +
@@ -97,7 +89,6 @@ v1::Configuration importFrame(const ParticleFrame& frame, const ContactFrame* co
   bool polydisperse = false;
   for (double r : radius) polydisperse |= std::abs(2 * r - sigma) > 1e-12 * sigma;
 
-  PeriodicBox box{lx, ly, frame.box.periodic[0], frame.box.periodic[1]};
   if ((box.periodic_x && lx < 2 * max_radius) || (box.periodic_y && ly < 2 * max_radius))
     fail("a periodic box side is shorter than the largest sphere diameter");
 
