@@ -6,6 +6,7 @@ add_library(arches_analyzer STATIC
   src/MainAxis.cpp
   src/BridgeDescriptors.cpp
   src/ConfigurationStatistics.cpp
+  src/Crystallinity.cpp
   src/Analyzer.cpp
   src/BridgeTracker.cpp
   src/Invariants.cpp)

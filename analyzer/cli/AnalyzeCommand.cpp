@@ -14,8 +14,8 @@
 namespace arches::analyzer::cli {
 
 const std::vector<std::string>& descriptorNames() {
-  static const std::vector<std::string> names{"sphere_states", "bridges", "bridge_geometry", "tetrahedra",
-                                              "packing_fraction"};
+  static const std::vector<std::string> names{"sphere_states",    "bridges",       "bridge_geometry",   "tetrahedra",
+                                              "packing_fraction", "crystallinity", "pair_distribution", "all"};
   return names;
 }
 
@@ -27,6 +27,7 @@ v1::AnalysisRequest requestFromOptions(const AnalyzeOptions& options) {
     request.set_bridge_geometry(false);
     request.set_tetrahedra(false);
     request.set_packing_fraction(false);
+    request.set_crystallinity(false);
     for (const std::string& name : options.only) {
       if (name == "sphere_states")
         request.set_sphere_states(true);
@@ -38,6 +39,12 @@ v1::AnalysisRequest requestFromOptions(const AnalyzeOptions& options) {
         request.set_tetrahedra(true);
       else if (name == "packing_fraction")
         request.set_packing_fraction(true);
+      else if (name == "crystallinity")
+        request.set_crystallinity(true);
+      else if (name == "pair_distribution")
+        request.set_pair_distribution(true);
+      else if (name == "all")
+        request.MergeFrom(allRequest());
       else
         throw UsageError("--only: unknown descriptor '" + name + "'");
     }
@@ -51,6 +58,13 @@ v1::AnalysisRequest requestFromOptions(const AnalyzeOptions& options) {
   request.set_axis_exact_max_base(options.axis_exact_max_base);
   request.set_axis_samples(options.axis_samples);
   request.set_slab_margin(options.slab_margin);
+  if (!(options.crystal_cutoff >= 0))
+    throw UsageError("--crystal-cutoff: " + std::to_string(options.crystal_cutoff) + " must be positive");
+  if (!(options.crystal_bond >= -1 && options.crystal_bond <= 1))
+    throw UsageError("--crystal-bond: " + std::to_string(options.crystal_bond) + " must lie in [-1, 1]");
+  request.set_crystal_cutoff(options.crystal_cutoff);
+  request.set_crystal_bond(options.crystal_bond);
+  request.set_crystal_min_bonds(options.crystal_min_bonds);
   return request;
 }
 
@@ -58,7 +72,9 @@ CLI::App* addAnalyzeCommand(CLI::App& app, AnalyzeOptions& options) {
   CLI::App* cmd = app.add_subcommand("analyze", "Analyse configurations from a file and write the analysis as JSON");
   cmd->add_option("-i,--input", options.input, "Configuration file: length-delimited binary (.pb) or JSON")->required();
   cmd->add_option("-o,--output", options.output, "Output JSON file (default: standard output)");
-  cmd->add_option("--only", options.only, "Comma-separated descriptors to compute (default: all)")
+  cmd->add_option("--only", options.only,
+                  "Comma-separated descriptors to compute; all: every one the store keeps (default: all but "
+                  "crystallinity; pair_distribution only when named)")
       ->delimiter(',')
       ->check(CLI::IsMember(descriptorNames()));
   cmd->add_option("--axis", options.axis, "Main-axis method")->check(CLI::IsMember({"exact", "sampled"}));
@@ -68,6 +84,13 @@ CLI::App* addAnalyzeCommand(CLI::App& app, AnalyzeOptions& options) {
   cmd->add_option("--slab-margin", options.slab_margin,
                   "Packing-fraction slab margin from base top and free surface, in σ (0: default 2)")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--crystal-cutoff", options.crystal_cutoff, "Crystallinity: neighbour cut-off in σ (0: default 1.30)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--crystal-bond", options.crystal_bond,
+                  "Crystallinity: solid-like bond threshold on normalised q6·q6* (0: default 0.7)")
+      ->check(CLI::Range(-1.0, 1.0));
+  cmd->add_option("--crystal-min-bonds", options.crystal_min_bonds,
+                  "Crystallinity: solid-like bonds that make a sphere crystalline (0: default 7)");
   cmd->add_flag("--pretty", options.pretty, "Indented JSON");
   return cmd;
 }

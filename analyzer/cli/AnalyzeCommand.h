@@ -35,10 +35,13 @@ struct AnalyzeOptions {
   std::uint32_t axis_exact_max_base = 0;
   std::uint32_t axis_samples = 0;
   double slab_margin = 0;
+  double crystal_cutoff = 0;  // 0: the defaults of Crystallinity.h
+  double crystal_bond = 0;
+  std::uint32_t crystal_min_bonds = 0;
   bool pretty = false;
 };
 
-// Names accepted by --only, in AnalysisRequest field order.
+// Names accepted by --only, in AnalysisRequest field order, then "all" (allRequest()).
 const std::vector<std::string>& descriptorNames();
 
 // Throws UsageError naming an unknown descriptor or axis method.

@@ -21,6 +21,12 @@ v1::AnalysisRequest defaultRequest() {
   return r;
 }
 
+v1::AnalysisRequest allRequest() {
+  v1::AnalysisRequest r = defaultRequest();
+  r.set_crystallinity(true);
+  return r;
+}
+
 v1::Analysis Analyzer::analyze(const v1::Configuration& config, const v1::AnalysisRequest& request) {
   v1::Analysis out;
   analyze(config, request, out);
@@ -126,6 +132,32 @@ void Analyzer::analyze(const v1::Configuration& config, const v1::AnalysisReques
     out.set_slab_z_max(f.z_max);
     out.set_base_top_z(f.base_top);
     out.set_free_surface_z(f.free_surface);
+  }
+
+  if (request.crystallinity()) {
+    CrystallinityThresholds t;
+    if (request.crystal_cutoff() != 0) t.cutoff = request.crystal_cutoff();
+    if (request.crystal_bond() != 0) t.bond = request.crystal_bond();
+    if (request.crystal_min_bonds() != 0) t.min_bonds = request.crystal_min_bonds();
+    const CrystallinityResult c = crystallinity_.compute(view, t);
+    out.set_crystallinity_defined(c.defined);
+    out.set_n_crystalline(c.n_crystalline);
+    out.set_crystalline_fraction(c.crystalline_fraction);
+    out.set_largest_crystal(c.largest_crystal);
+    out.set_largest_crystal_z_min(c.largest_crystal_z_min);
+    out.set_largest_crystal_z_max(c.largest_crystal_z_max);
+    out.set_q6_global(c.q6_global);
+    out.set_q6_mean(c.q6_mean);
+    out.set_q6_neighbours_mean(c.neighbours_mean);
+    out.set_crystal_bonds(c.crystal_bonds);
+    out.set_crystal_bonds_horizontal(c.crystal_bonds_horizontal);
+    out.set_crystal_bonds_aligned(c.crystal_bonds_aligned);
+  }
+
+  if (request.pair_distribution() && crystallinity_.pairDistribution(view, kPairDistributionMax, kPairDistributionBin,
+                                                                     kPairDistributionMargin, pair_distribution_)) {
+    out.mutable_pair_distribution()->Add(pair_distribution_.begin(), pair_distribution_.end());
+    out.set_pair_distribution_bin(kPairDistributionBin * view.sigma());
   }
 
   out.set_compute_seconds(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());

@@ -25,7 +25,8 @@ std::string defaultName() {
 }
 
 bool emptyRequest(const v1::AnalysisRequest& r) {
-  return !r.sphere_states() && !r.bridges() && !r.bridge_geometry() && !r.tetrahedra() && !r.packing_fraction();
+  return !r.sphere_states() && !r.bridges() && !r.bridge_geometry() && !r.tetrahedra() && !r.packing_fraction() &&
+         !r.crystallinity() && !r.pair_distribution();
 }
 }  // namespace
 

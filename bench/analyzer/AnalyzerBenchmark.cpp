@@ -113,6 +113,16 @@ void BM_BridgesOnly(benchmark::State& state) {
   run(state, r);
 }
 
+// Everything the store keeps (the bond order on top of the default request), and the bond order
+// alone: what the crystallinity descriptor adds to each configuration that asks for it.
+void BM_AllWithCrystallinity(benchmark::State& state) { run(state, allRequest()); }
+
+void BM_CrystallinityOnly(benchmark::State& state) {
+  v1::AnalysisRequest r;
+  r.set_crystallinity(true);
+  run(state, r);
+}
+
 void BM_FullSampledAxis(benchmark::State& state) {
   v1::AnalysisRequest r = defaultRequest();
   r.set_axis_method(v1::AXIS_METHOD_SAMPLED);
@@ -166,6 +176,8 @@ void BM_AxisSampled(benchmark::State& state) {
 BENCHMARK(BM_FullExact)->Arg(2200)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_FullExactCold)->Arg(2200)->Arg(100000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_WithoutGeometry)->Arg(2200)->Arg(100000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_AllWithCrystallinity)->Arg(2200)->Arg(100000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CrystallinityOnly)->Arg(2200)->Arg(100000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_BridgesOnly)->Arg(2200)->Arg(100000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SphereStatesOnly)->Arg(2200)->Arg(100000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_FullSampledAxis)->Arg(2200)->Arg(100000)->Unit(benchmark::kMicrosecond);

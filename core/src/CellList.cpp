@@ -16,7 +16,9 @@ std::string shortNumber(double v) {
 }
 }  // namespace
 
-CellList::CellList(PeriodicBox box, double min_cell) : box_(box) {
+CellList::CellList(PeriodicBox box, double min_cell) : box_(box) { reset(box, min_cell); }
+
+void CellList::reset(PeriodicBox box, double min_cell) {
   if (!(std::isfinite(min_cell) && min_cell > 0))
     throw InvalidGeometry("cell list: minimum cell side " + std::to_string(min_cell) + " must be positive");
   if (!(box.lx >= min_cell && box.ly >= min_cell))
@@ -32,6 +34,14 @@ CellList::CellList(PeriodicBox box, double min_cell) : box_(box) {
   cx_ = box.lx / nx_;
   cy_ = box.ly / ny_;
   cz_ = min_cell;
+  box_ = box;
+  layers_ = 0;
+  count_ = 0;
+  capacity_ = kInitialCapacity;
+  slots_.clear();
+  counts_.clear();
+  cell_of_.clear();
+  slot_of_.clear();
 }
 
 int CellList::layerOf(double z) const {

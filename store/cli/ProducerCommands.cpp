@@ -30,7 +30,8 @@ std::string outcome(const transport::ProducerSummary& summary) {
 }  // namespace
 
 void ProducerArgs::addOptions(CLI::App& command) {
-  command.add_option("--request", request, "descriptor groups: all,states,bridges,geometry,tetrahedra,phi")
+  command
+      .add_option("--request", request, "descriptor groups: all,states,bridges,geometry,tetrahedra,phi,crystallinity")
       ->capture_default_str();
   command.add_option("--bind", producer.work_endpoint, "PUSH endpoint to bind; workers connect")->capture_default_str();
   command.add_option("--control", producer.control_endpoint, "the store's control endpoint")->capture_default_str();

@@ -84,6 +84,24 @@ TEST(AnalyzerCli, BinaryStreamOfTwoGivesAJsonArray) {
   EXPECT_THAT(r.out, HasSubstr("\"bridges\":[]"));  // asked for sphere states only
 }
 
+TEST(AnalyzerCli, CrystallinityOnRequestWithItsThresholds) {
+  const CliRun plain = run("analyze --input " + kExample);
+  ASSERT_EQ(plain.code, 0) << plain.err;
+  EXPECT_THAT(plain.out, HasSubstr("\"crystallinity\":false"));
+  const CliRun all = run("analyze --input " + kExample + " --only all --crystal-min-bonds 9 --crystal-cutoff 1.25");
+  ASSERT_EQ(all.code, 0) << all.err;
+  v1::Analysis a;
+  schema::fromJson(all.out, a);
+  EXPECT_TRUE(a.request().crystallinity() && a.request().bridge_geometry() && a.request().packing_fraction());
+  EXPECT_FALSE(a.request().pair_distribution());
+  EXPECT_EQ(a.request().crystal_min_bonds(), 9u);
+  EXPECT_DOUBLE_EQ(a.request().crystal_cutoff(), 1.25);
+  EXPECT_TRUE(a.crystallinity_defined());
+  EXPECT_GT(a.q6_neighbours_mean(), 0.0);
+  EXPECT_EQ(run("analyze --input " + kExample + " --only crystallinity --crystal-bond 1.5").code, 2);
+  EXPECT_EQ(run("analyze --input " + kExample + " --only crystallinity --crystal-cutoff -1").code, 2);
+}
+
 TEST(AnalyzerCli, UsageErrorsExitTwo) {
   EXPECT_EQ(run("").code, 2);
   EXPECT_EQ(run("analyze").code, 2);  // --input is required

@@ -57,6 +57,55 @@ TEST(Analyzer, ComputesOnlyWhatIsRequested) {
   EXPECT_EQ(a.request().bridge_geometry(), true);
 }
 
+TEST(Analyzer, CrystallinityAndGOfROnlyWhenRequestedWithTheRequestsThresholds) {
+  // Four FCC (100) layers in the 6σ box: every sphere crystalline at the default thresholds.
+  ConfigurationBuilder b;
+  for (int k = 0; k < 4; ++k)
+    for (int x = 0; x < 6; ++x)
+      for (int y = 0; y < 6; ++y)
+        b.mobile({x + 0.5 * (k % 2), y + 0.5 * (k % 2), 0.5 + k / std::numbers::sqrt2},
+                 {testing::kFloor, testing::kFloor, testing::kFloor});
+  const v1::Configuration c = b.build();
+  v1::AnalysisRequest states;
+  states.set_sphere_states(true);
+  v1::Analysis a = analyze(c, states);
+  EXPECT_FALSE(a.crystallinity_defined());
+  EXPECT_EQ(a.n_crystalline(), 0u);
+  EXPECT_EQ(a.pair_distribution_size(), 0);
+
+  v1::AnalysisRequest crystal;
+  crystal.set_crystallinity(true);
+  a = analyze(c, crystal);
+  EXPECT_TRUE(a.crystallinity_defined());
+  EXPECT_EQ(a.n_crystalline(), 144u);
+  EXPECT_DOUBLE_EQ(a.crystalline_fraction(), 1.0);
+  EXPECT_EQ(a.largest_crystal(), 144u);
+  EXPECT_GT(a.q6_global(), 0.5);
+  EXPECT_EQ(a.sphere_alpha_size(), 0) << "nothing else computed";
+  EXPECT_EQ(a.pair_distribution_size(), 0);
+  EXPECT_FALSE(defaultRequest().crystallinity()) << "on request: it costs more than the rest together";
+  EXPECT_TRUE(allRequest().crystallinity()) << "the store's request all has it";
+  EXPECT_FALSE(allRequest().pair_distribution()) << "the g(r) diagnostic is asked for by name";
+
+  crystal.set_crystal_min_bonds(13);  // more than the 12 neighbours of a perfect crystal
+  EXPECT_EQ(analyze(c, crystal).n_crystalline(), 0u);
+  crystal.set_crystal_min_bonds(0);
+  crystal.set_crystal_cutoff(0.9);  // below contact: no neighbours
+  EXPECT_EQ(analyze(c, crystal).q6_neighbours_mean(), 0.0);
+
+  v1::AnalysisRequest gr;
+  gr.set_pair_distribution(true);
+  ConfigurationBuilder tall;
+  for (int k = 0; k < 16; ++k)
+    for (int x = 0; x < 6; ++x)
+      for (int y = 0; y < 6; ++y) tall.mobile({x + 0.5 * (k % 2), y + 0.5 * (k % 2), 0.5 + k / std::numbers::sqrt2});
+  a = analyze(tall.build(), gr);
+  EXPECT_EQ(a.pair_distribution_size(), 125);
+  EXPECT_DOUBLE_EQ(a.pair_distribution_bin(), 0.02);
+  EXPECT_FALSE(a.crystallinity_defined());
+  EXPECT_EQ(analyze(c, gr).pair_distribution_size(), 0) << "four layers leave no slab 3σ from floor and top";
+}
+
 TEST(Analyzer, ReusedAnalyzerGivesTheSameAnswer) {
   const v1::Configuration c = packing();
   Analyzer analyzer;

@@ -20,6 +20,7 @@ v1::AnalysisRequest parseRequestSpec(const std::string& spec) {
       request.set_bridge_geometry(true);
       request.set_tetrahedra(true);
       request.set_packing_fraction(true);
+      request.set_crystallinity(true);
     } else if (group == "states")
       request.set_sphere_states(true);
     else if (group == "bridges")
@@ -31,9 +32,11 @@ v1::AnalysisRequest parseRequestSpec(const std::string& spec) {
       request.set_tetrahedra(true);
     else if (group == "phi")
       request.set_packing_fraction(true);
+    else if (group == "crystallinity")
+      request.set_crystallinity(true);
     else
       throw std::invalid_argument("unknown descriptor group '" + group +
-                                  "' (expected all, states, bridges, geometry, tetrahedra, phi)");
+                                  "' (expected all, states, bridges, geometry, tetrahedra, phi, crystallinity)");
   }
   if (!any) throw std::invalid_argument("empty analysis request '" + spec + "'");
   request.set_axis_method(v1::AXIS_METHOD_EXACT);
@@ -52,6 +55,8 @@ std::string describeRequest(const v1::AnalysisRequest& r) {
   add(r.bridge_geometry(), "geometry");
   add(r.tetrahedra(), "tetrahedra");
   add(r.packing_fraction(), "phi");
+  add(r.crystallinity(), "crystallinity");
+  add(r.pair_distribution(), "pair_distribution");
   return out.empty() ? "none" : out;
 }
 

@@ -4,6 +4,7 @@
 
 #include "arches/analyzer/BridgeFinder.h"
 #include "arches/analyzer/ConfigurationStatistics.h"
+#include "arches/analyzer/Crystallinity.h"
 #include "arches/analyzer/MainAxis.h"
 #include "arches/analyzer/PeriodicUnwrapper.h"
 #include "arches/analyzer/SupportGraph.h"
@@ -17,8 +18,12 @@ inline constexpr std::uint32_t kDefaultAxisExactMaxBase = 64;
 inline constexpr std::uint32_t kDefaultAxisSamples = 4096;
 inline constexpr double kDefaultSlabMargin = 2.0;  // σ
 
-// Everything, with the exact axis.
+// The bridge analysis: every descriptor but the local bond order (crystallinity, which costs more
+// than the rest together) and its g(r) diagnostic, with the exact axis.
 v1::AnalysisRequest defaultRequest();
+// Every descriptor the store keeps, as the pipeline's request `all`: defaultRequest() and the
+// crystallinity at its default thresholds.
+v1::AnalysisRequest allRequest();
 
 // Reusable: keeps its scratch buffers between calls, so analysing a stream of configurations
 // allocates almost nothing after the first. Not thread-safe; use one per thread.
@@ -35,6 +40,8 @@ class Analyzer {
   PeriodicUnwrapper unwrapper_;
   MainAxis axis_;
   ConfigurationStatistics statistics_;
+  Crystallinity crystallinity_;
+  std::vector<double> pair_distribution_;
   std::vector<std::uint32_t> counts_;
   std::vector<double> volumes_;
 };

@@ -22,6 +22,9 @@ class CellList {
  public:
   // min_cell >= σ is the smallest allowed cell side (x, y, z).
   CellList(PeriodicBox box, double min_cell);
+  // Empty, for box and min_cell as the constructor takes them, keeping the storage already
+  // allocated: a list rebuilt for every configuration of a stream allocates nothing once warm.
+  void reset(PeriodicBox box, double min_cell);
 
   void insert(int id, const Vec3& p);
   void remove(int id);

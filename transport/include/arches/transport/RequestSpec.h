@@ -1,5 +1,6 @@
 // The analysis request as producers take it on the command line: a comma-separated list of
-// descriptor groups ("all", "states", "bridges", "geometry", "tetrahedra", "phi").
+// descriptor groups ("all", "states", "bridges", "geometry", "tetrahedra", "phi", "crystallinity").
+// "all" is every stored descriptor; the g(r) diagnostic is asked for only through arches-analyzer.
 #pragma once
 
 #include <string>
