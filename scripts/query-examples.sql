@@ -1,6 +1,6 @@
 -- Example questions for the arches store (docs/pipeline.md describes every table).
 --   sqlite3 -header -column data/arches.db < scripts/query-examples.sql
--- Every query is plain SQL on the tables and views of schema version 3.
+-- Every query is plain SQL on the tables and views of schema version 5.
 
 -- Schema version and when it was applied.
 SELECT version, description, applied_at FROM schema_migrations;
@@ -21,6 +21,17 @@ FROM configuration_stats ORDER BY run_id, sequence, analysis_id LIMIT 20;
 
 -- Run means per analysis.
 SELECT * FROM run_summary;
+
+-- Crystallinity (docs/crystallinity.md): the crystallised configurations (more than 5 % of the
+-- mobile spheres crystalline), their largest crystal and how it lies in the box; NULL for
+-- analyses stored before schema version 5 (replay them).
+SELECT run_id, sequence, cycle, analysis_id, crystalline_fraction, largest_crystal, q6_global,
+       crystal_flat, crystal_axis
+FROM configuration_stats WHERE crystalline_fraction > 0.05 ORDER BY run_id, sequence, analysis_id;
+
+-- Run means without the crystallised configurations.
+SELECT run_id, analysis_id, COUNT(*) AS configurations, AVG(phi_bulk), AVG(z_mean_eq1)
+FROM configuration_stats WHERE crystalline_fraction <= 0.05 GROUP BY run_id, analysis_id;
 
 -- Bridge size distribution p(n) = n N(n) / N_tot over a whole run (first analysis).
 SELECT b.size, COUNT(*) AS n_bridges,

@@ -55,6 +55,15 @@ void checkResult(const v1::AnalysedResult& result, v1::Configuration& config) {
     if (a.sphere_alpha(i) < -1 || a.sphere_alpha(i) > 3)
       inconsistent("sphere_alpha[" + std::to_string(i) + "] = " + std::to_string(a.sphere_alpha(i)) +
                    " is outside [-1, 3]");
+  // The crystallinity counts nest: crystal ⊆ crystalline ⊆ mobile, aligned ⊆ horizontal ⊆ crystal bonds.
+  if (a.n_crystalline() > n || a.largest_crystal() > a.n_crystalline())
+    inconsistent("largest_crystal " + std::to_string(a.largest_crystal()) + ", n_crystalline " +
+                 std::to_string(a.n_crystalline()) + " for " + std::to_string(n) + " mobile spheres");
+  if (!(a.crystalline_fraction() >= 0 && a.crystalline_fraction() <= 1))
+    inconsistent("crystalline_fraction " + std::to_string(a.crystalline_fraction()) + " is outside [0, 1]");
+  if (a.crystal_bonds_aligned() > a.crystal_bonds_horizontal() || a.crystal_bonds_horizontal() > a.crystal_bonds())
+    inconsistent("crystal bonds: " + std::to_string(a.crystal_bonds_aligned()) + " aligned, " +
+                 std::to_string(a.crystal_bonds_horizontal()) + " horizontal of " + std::to_string(a.crystal_bonds()));
   if (a.bridges_size() != 0 && static_cast<std::uint32_t>(a.bridges_size()) != a.n_bridges())
     inconsistent("n_bridges " + std::to_string(a.n_bridges()) + " but " + std::to_string(a.bridges_size()) +
                  " bridge records");

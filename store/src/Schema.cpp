@@ -198,6 +198,36 @@ CREATE VIEW tracked_bridges AS
   JOIN configurations c ON c.config_id = f.config_id
   JOIN bridges b ON b.analysis_id = k.analysis_id AND b.config_id = f.config_id AND b.label = f.label;
 )SQL"},
+      // The local bond order of each configuration (docs/crystallinity.md), so that crystallised
+      // configurations can be set aside in SQL. Rows stored before stay NULL: the descriptor needs
+      // a neighbour search over the positions, which only an analysis (a replay) does. The view
+      // gains the columns a filter needs, and the crystal's orientation as the two shares the
+      // documentation calls flat and axis (NULL without crystal bonds or horizontal ones).
+      {5, "crystallinity of each configuration", R"SQL(
+ALTER TABLE configuration_results ADD COLUMN n_crystalline INTEGER;         -- mobile spheres with >= min bonds solid-like bonds
+ALTER TABLE configuration_results ADD COLUMN crystalline_fraction REAL;     -- n_crystalline / n_mobile
+ALTER TABLE configuration_results ADD COLUMN largest_crystal INTEGER;       -- spheres in the largest crystalline cluster
+ALTER TABLE configuration_results ADD COLUMN largest_crystal_z_min REAL;    -- its lowest and highest centre (NULL: no crystal)
+ALTER TABLE configuration_results ADD COLUMN largest_crystal_z_max REAL;
+ALTER TABLE configuration_results ADD COLUMN q6_global REAL;                -- Q6 over every mobile-centred bond (FCC 0.575)
+ALTER TABLE configuration_results ADD COLUMN q6_mean REAL;                  -- mean q6 of mobile spheres with a neighbour
+ALTER TABLE configuration_results ADD COLUMN q6_neighbours_mean REAL;       -- neighbours within the cut-off per mobile sphere
+ALTER TABLE configuration_results ADD COLUMN crystal_bonds INTEGER;         -- neighbour pairs of two crystalline spheres
+ALTER TABLE configuration_results ADD COLUMN crystal_bonds_horizontal INTEGER;  -- of those, |cos theta| < 0.15
+ALTER TABLE configuration_results ADD COLUMN crystal_bonds_aligned INTEGER;     -- of those, within 10 degrees of x or y
+DROP VIEW configuration_stats;
+CREATE VIEW configuration_stats AS
+  SELECT c.run_id, c.sequence, c.cycle, c.config_id, r.analysis_id, a.kind AS analysis_kind,
+         r.phi_bulk, r.z_mean_eq1, r.z_mean_contacts,
+         r.p_alpha0, r.p_alpha1, r.p_alpha2, r.p_alpha3,
+         r.n_stabilised, r.n_unstabilised, r.n_bridges, r.n_mobile, r.size_counts,
+         r.crystalline_fraction, r.n_crystalline, r.largest_crystal, r.q6_global,
+         1.0 * r.crystal_bonds_horizontal / NULLIF(r.crystal_bonds, 0) AS crystal_flat,
+         1.0 * r.crystal_bonds_aligned / NULLIF(r.crystal_bonds_horizontal, 0) AS crystal_axis
+  FROM configurations c
+  JOIN configuration_results r ON r.config_id = c.config_id
+  JOIN analyses a ON a.analysis_id = r.analysis_id;
+)SQL"},
   };
   return list;
 }

@@ -137,8 +137,11 @@ SqliteWriter::SqliteWriter(Database& db) : db_(db), json_buffers_(2 * kBridgeBlo
   insert_result_ = db_.prepare(
       "INSERT INTO configuration_results(analysis_id, config_id, stream_item, n_mobile, n_unstabilised, n_bridges, "
       "phi_bulk, slab_z_min, slab_z_max, z_mean_eq1, z_mean_contacts, p_alpha0, p_alpha1, p_alpha2, p_alpha3, "
-      "size_counts, worker, compute_seconds, stored_at, n_stabilised, base_top_z, free_surface_z) "
-      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20, ?21, ?22)");
+      "size_counts, worker, compute_seconds, stored_at, n_stabilised, base_top_z, free_surface_z, "
+      "n_crystalline, crystalline_fraction, largest_crystal, largest_crystal_z_min, largest_crystal_z_max, q6_global, "
+      "q6_mean, q6_neighbours_mean, crystal_bonds, crystal_bonds_horizontal, crystal_bonds_aligned) "
+      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20, ?21, ?22, "
+      "?23, ?24, ?25, ?26, ?27, ?28, ?29, ?30, ?31, ?32, ?33)");
   insert_sphere_ = db_.prepare(
       "INSERT INTO spheres(analysis_id, config_id, sphere_id, x, y, z, fixed, support0, support1, support2, "
       "alpha, bridge, tetra_volume) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13)");
@@ -335,6 +338,17 @@ SqliteWriter::Outcome SqliteWriter::store(std::int64_t analysis_id, const v1::An
     for (int k = 0; k < a.p_alpha_size(); ++k) r.bind(12 + k, a.p_alpha(k));
   }
   if (a.size_counts_size() > 0) r.bind(16, jsonArray(a.size_counts()));
+  // NULL where not requested or undefined (a box too narrow for the cut-off); the crystal's
+  // height range also where there is no crystal.
+  if (a.request().crystallinity() && a.crystallinity_defined()) {
+    r.bind(23, static_cast<std::int64_t>(a.n_crystalline())).bind(24, a.crystalline_fraction());
+    r.bind(25, static_cast<std::int64_t>(a.largest_crystal()));
+    if (a.largest_crystal() > 0) r.bind(26, a.largest_crystal_z_min()).bind(27, a.largest_crystal_z_max());
+    r.bind(28, a.q6_global()).bind(29, a.q6_mean()).bind(30, a.q6_neighbours_mean());
+    r.bind(31, static_cast<std::int64_t>(a.crystal_bonds()));
+    r.bind(32, static_cast<std::int64_t>(a.crystal_bonds_horizontal()));
+    r.bind(33, static_cast<std::int64_t>(a.crystal_bonds_aligned()));
+  }
   r.bind(17, result.worker()).bind(18, a.compute_seconds()).bind(19, utcNow());
   r.run();
 

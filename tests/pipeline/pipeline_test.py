@@ -31,7 +31,8 @@ def copies(configs, count, run_id):
 
 
 RESULT_COLUMNS = ("phi_bulk, z_mean_eq1, z_mean_contacts, p_alpha0, p_alpha1, p_alpha2, p_alpha3, "
-                  "n_unstabilised, n_bridges, n_stabilised")
+                  "n_unstabilised, n_bridges, n_stabilised, crystalline_fraction, n_crystalline, largest_crystal, "
+                  "q6_global")
 BRIDGE_COLUMNS = ("label, size, base_count, members, base, com_x, com_y, com_z, axis_x, axis_y, axis_z, "
                   "theta, inertia, sharpness, string_like, inertia_sum, sharpness_sum")
 
@@ -71,8 +72,8 @@ class EndToEnd(PipelineTest):
                            "ORDER BY c.sequence", (f"e2e-{i}",))
             self.assertEqual(rows, [(k, 1) for k in range(8)], "every configuration exactly once")
             # The file-mode analyzer on the same configurations gives the same descriptors.
-            text = subprocess.run([p.analyzer, "analyze", "-i", out], check=True, capture_output=True,
-                                  text=True).stdout
+            text = subprocess.run([p.analyzer, "analyze", "-i", out, "--only", "all"], check=True,
+                                  capture_output=True, text=True).stdout
             expected = json.loads(text)
             for a in expected:
                 seq = int(a["sequence"])
@@ -80,7 +81,9 @@ class EndToEnd(PipelineTest):
                                  "AND sequence = ?", (f"e2e-{i}", seq))[0]
                 want = (a.get("phi_bulk"), a.get("z_mean_eq1"), a.get("z_mean_contacts"),
                         *a.get("p_alpha", [0, 0, 0, 0]), a.get("n_unstabilised", 0), a.get("n_bridges", 0),
-                        a.get("n_stabilised", 0))
+                        a.get("n_stabilised", 0), a.get("crystalline_fraction"), a.get("n_crystalline"),
+                        a.get("largest_crystal"), a.get("q6_global"))
+                self.assertTrue(a.get("crystallinity_defined"), "a 4σ box is wide enough for the cut-off")
                 for got, exp in zip(stored, want):
                     self.assertTrue(same(float(got) if isinstance(exp, float) else got, exp),
                                     f"run {i} seq {seq}: stored {stored} vs analyzer {want}")

@@ -64,5 +64,23 @@ TEST_F(ResultCheckTest, RefusesArraysThatDisagreeWithTheConfiguration) {
   EXPECT_EQ(reason(r), "inconsistent");
 }
 
+TEST_F(ResultCheckTest, RefusesCrystallinityCountsThatDoNotNest) {
+  auto r = good;
+  r.mutable_analysis()->set_n_crystalline(4);  // of 3 mobile spheres
+  EXPECT_EQ(reason(r), "inconsistent");
+  r = good;
+  r.mutable_analysis()->set_largest_crystal(3);  // larger than the 2 crystalline spheres
+  EXPECT_EQ(reason(r), "inconsistent");
+  r = good;
+  r.mutable_analysis()->set_crystalline_fraction(1.5);
+  EXPECT_EQ(reason(r), "inconsistent");
+  r = good;
+  r.mutable_analysis()->set_crystal_bonds_aligned(2);  // of 1 horizontal bond
+  EXPECT_EQ(reason(r), "inconsistent");
+  r = good;
+  r.mutable_analysis()->set_crystal_bonds_horizontal(2);  // of 1 crystal bond
+  EXPECT_EQ(reason(r), "inconsistent");
+}
+
 }  // namespace
 }  // namespace arches::store

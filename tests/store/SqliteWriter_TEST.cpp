@@ -39,13 +39,13 @@ TEST(Schema, RefusesADatabaseFromANewerStore) {
   EXPECT_THROW(migrate(db), StoreError);
 }
 
-// A database as the store of schema version 2 left it, with one run, configuration, analysis,
+// A database as the store of schema `version` left it, with one run, configuration, analysis,
 // result and two bridge rows (one with geometry, one single sphere without).
-void makeVersion2Database(const std::string& path) {
+void makeOldDatabase(const std::string& path, int version) {
   Database db(path);
   currentSchemaVersion(db);  // creates schema_migrations
   for (const Migration& m : migrations()) {
-    if (m.version > 2) break;
+    if (m.version > version) break;
     db.exec(m.sql);
     Statement record = db.prepare("INSERT INTO schema_migrations VALUES (?1, ?2, 'then')");
     record.bind(1, static_cast<std::int64_t>(m.version)).bind(2, m.description).run();
@@ -65,7 +65,7 @@ INSERT INTO bridges(analysis_id, config_id, label, size, base_count, mutual_pair
 
 TEST(Schema, AVersion2DatabaseGainsTheSumFormsAndKeepsItsRows) {
   testing::TempDatabase tmp;
-  makeVersion2Database(tmp.path);
+  makeOldDatabase(tmp.path, 2);
   Database db(tmp.path);
   ASSERT_EQ(currentSchemaVersion(db), 2);
   EXPECT_EQ(migrate(db), latestSchemaVersion());
@@ -101,6 +101,93 @@ TEST(Schema, AVersion2DatabaseGainsTheSumFormsAndKeepsItsRows) {
   EXPECT_DOUBLE_EQ(fresh.columnDouble(2), 1.5);
   EXPECT_DOUBLE_EQ(fresh.columnDouble(3), 1.5 / std::sqrt(2.0));
   EXPECT_EQ(count(db, "SELECT COUNT(*) FROM bridges"), 4);
+}
+
+TEST(Schema, AVersion4DatabaseGainsTheCrystallinityColumnsAndKeepsItsRows) {
+  testing::TempDatabase tmp;
+  makeOldDatabase(tmp.path, 4);
+  Database db(tmp.path);
+  ASSERT_EQ(currentSchemaVersion(db), 4);
+  EXPECT_EQ(migrate(db), latestSchemaVersion());
+  EXPECT_EQ(count(db, "SELECT COUNT(*) FROM schema_migrations WHERE version = 5"), 1);
+  // The old result is kept; its crystallinity is unknown (it needs a replay), in the table and the view.
+  Statement old = db.prepare(
+      "SELECT n_mobile, n_crystalline IS NULL, crystalline_fraction IS NULL, q6_global IS NULL, "
+      "crystal_bonds IS NULL FROM configuration_results WHERE analysis_id = 1");
+  ASSERT_TRUE(old.step());
+  EXPECT_EQ(old.columnInt(0), 3);
+  for (int c = 1; c <= 4; ++c) EXPECT_EQ(old.columnInt(c), 1) << "column " << c;
+  Statement view = db.prepare(
+      "SELECT run_id, crystalline_fraction IS NULL, crystal_flat IS NULL, crystal_axis IS NULL "
+      "FROM configuration_stats WHERE analysis_id = 1");
+  ASSERT_TRUE(view.step());
+  EXPECT_EQ(view.columnText(0), "old-run");
+  EXPECT_EQ(view.columnInt(1), 1);
+  EXPECT_EQ(view.columnInt(2), 1);
+  EXPECT_EQ(view.columnInt(3), 1);
+
+  // The current writer fills them in the migrated file, beside the old row.
+  SqliteWriter writer(db);
+  const auto config = smallConfiguration("run-a", 0);
+  const auto result = smallResult("stream-a", 0, config);
+  const StreamRecord stream = writer.ensureStream("stream-a", v1::STREAM_KIND_RUN, result.analysis().request());
+  EXPECT_EQ(writer.store(stream.analysis_id, result, config), SqliteWriter::Outcome::Stored);
+  Statement fresh = db.prepare(
+      "SELECT n_crystalline, crystalline_fraction, largest_crystal, largest_crystal_z_min, largest_crystal_z_max, "
+      "q6_global, q6_mean, q6_neighbours_mean, crystal_bonds, crystal_bonds_horizontal, crystal_bonds_aligned "
+      "FROM configuration_results WHERE analysis_id = ?1");
+  fresh.bind(1, stream.analysis_id);
+  ASSERT_TRUE(fresh.step());
+  EXPECT_EQ(fresh.columnInt(0), 2);
+  EXPECT_DOUBLE_EQ(fresh.columnDouble(1), 2.0 / 3.0);
+  EXPECT_EQ(fresh.columnInt(2), 2);
+  EXPECT_DOUBLE_EQ(fresh.columnDouble(3), 0.5);
+  EXPECT_DOUBLE_EQ(fresh.columnDouble(4), 0.5);
+  EXPECT_DOUBLE_EQ(fresh.columnDouble(5), 0.25);
+  EXPECT_DOUBLE_EQ(fresh.columnDouble(6), 0.5);
+  EXPECT_DOUBLE_EQ(fresh.columnDouble(7), 4.0 / 3.0);
+  EXPECT_EQ(fresh.columnInt(8), 1);
+  EXPECT_EQ(fresh.columnInt(9), 1);
+  EXPECT_EQ(fresh.columnInt(10), 1);
+  Statement shares =
+      db.prepare("SELECT crystal_flat, crystal_axis, n_crystalline FROM configuration_stats WHERE analysis_id = ?1");
+  shares.bind(1, stream.analysis_id);
+  ASSERT_TRUE(shares.step());
+  EXPECT_DOUBLE_EQ(shares.columnDouble(0), 1.0);
+  EXPECT_DOUBLE_EQ(shares.columnDouble(1), 1.0);
+  EXPECT_EQ(shares.columnInt(2), 2);
+  EXPECT_EQ(count(db, "SELECT COUNT(*) FROM configuration_results"), 2);
+}
+
+TEST(SqliteWriter, CrystallinityIsNullWhereNotAskedForOrUndefined) {
+  testing::TempDatabase tmp;
+  Database db(tmp.path);
+  SqliteWriter writer(db);
+  const auto stream = writer.ensureStream("s", v1::STREAM_KIND_RUN, {});
+  const auto nulls = [&](std::uint64_t sequence) {
+    Statement s = db.prepare(
+        "SELECT (n_crystalline IS NULL) + (crystalline_fraction IS NULL) + (largest_crystal IS NULL) + "
+        "(largest_crystal_z_min IS NULL) + (largest_crystal_z_max IS NULL) + (q6_global IS NULL) + "
+        "(q6_mean IS NULL) + (q6_neighbours_mean IS NULL) + (crystal_bonds IS NULL) + "
+        "(crystal_bonds_horizontal IS NULL) + (crystal_bonds_aligned IS NULL) "
+        "FROM configuration_results r JOIN configurations c ON c.config_id = r.config_id WHERE c.sequence = ?1");
+    s.bind(1, static_cast<std::int64_t>(sequence));
+    EXPECT_TRUE(s.step());
+    return s.columnInt(0);
+  };
+  const auto config = [](std::uint64_t k) { return smallConfiguration("run", k); };
+  auto not_asked = smallResult("s", 0, config(0));
+  not_asked.mutable_analysis()->mutable_request()->set_crystallinity(false);
+  writer.store(stream.analysis_id, not_asked, config(0));
+  EXPECT_EQ(nulls(0), 11);
+  auto undefined = smallResult("s", 1, config(1));
+  undefined.mutable_analysis()->set_crystallinity_defined(false);
+  writer.store(stream.analysis_id, undefined, config(1));
+  EXPECT_EQ(nulls(1), 11);
+  auto amorphous = smallResult("s", 2, config(2));
+  amorphous.mutable_analysis()->set_largest_crystal(0);
+  writer.store(stream.analysis_id, amorphous, config(2));
+  EXPECT_EQ(nulls(2), 2) << "no crystal: no height range";
 }
 
 TEST(SqliteWriter, StoresEveryTableAndIgnoresDuplicates) {

@@ -44,6 +44,7 @@ v1::AnalysedResult smallResult(const std::string& stream, std::uint64_t item, co
   a.mutable_request()->set_bridges(true);
   a.mutable_request()->set_bridge_geometry(true);
   a.mutable_request()->set_packing_fraction(true);
+  a.mutable_request()->set_crystallinity(true);
   a.set_n_mobile(3);
   a.set_n_stabilised(3);
   for (double p : {0.5, 0.5, 0.0, 0.0}) a.add_p_alpha(p);
@@ -51,6 +52,19 @@ v1::AnalysedResult smallResult(const std::string& stream, std::uint64_t item, co
   a.set_z_mean_contacts(5.0);
   a.set_phi_defined(true);
   a.set_phi_bulk(0.58 + 0.001 * static_cast<double>(config.sequence()));
+  // Spheres 0 and 2 a crystal of two, joined by the one crystal bond, horizontal and along x.
+  a.set_crystallinity_defined(true);
+  a.set_n_crystalline(2);
+  a.set_crystalline_fraction(2.0 / 3.0);
+  a.set_largest_crystal(2);
+  a.set_largest_crystal_z_min(0.5);
+  a.set_largest_crystal_z_max(0.5);
+  a.set_q6_global(0.25);
+  a.set_q6_mean(0.5);
+  a.set_q6_neighbours_mean(4.0 / 3.0);
+  a.set_crystal_bonds(1);
+  a.set_crystal_bonds_horizontal(1);
+  a.set_crystal_bonds_aligned(1);
   for (int alpha : {1, 0, 1}) a.add_sphere_alpha(alpha);
   for (unsigned b : {0u, 1u, 0u}) a.add_sphere_bridge(b);
   a.set_n_bridges(2);
