@@ -1,273 +1,227 @@
 #!/usr/bin/python3
-"""Local bond-order (Steinhardt q6, ten Wolde–Frenkel) crystallinity of stored packings: per
-configuration the fraction of crystalline mobile spheres, the largest crystalline cluster and Q6.
+"""Local bond-order (Steinhardt q6, ten Wolde–Frenkel) crystallinity of stored packings, as the
+analyzer computes it: per configuration the fraction of crystalline mobile spheres, the largest
+crystalline cluster, Q6 and how the crystal lies in the box; and the compaction events of a run's
+per-cycle φ series.
 
     /usr/bin/python3 scripts/crystallinity.py data/run/phi0.580.pb [--csv data/run/phi0.580.pb.cycles.csv]
-    /usr/bin/python3 scripts/crystallinity.py --db data/arches.db [--run RUN] [--json]
-    /usr/bin/python3 scripts/crystallinity.py data/run/phi0.580.pb --gr      # g(r), to place the cut-off
+    /usr/bin/python3 scripts/crystallinity.py --db data/arches.db [--run RUN] [--analysis A] [--json]
+    /usr/bin/python3 scripts/crystallinity.py data/run/phi0.580.pb --cycles 7100:7100 --gr   # g(r), to place the cut-off
     /usr/bin/python3 scripts/crystallinity.py --db arches.db --sql | sqlite3 ...  # table of configurations to exclude
 
-numpy only (Debian's python3): the l = 6 spherical harmonics come from the associated Legendre
-recurrence below. docs/crystallinity.md gives the method, the thresholds and the validation.
+The numbers are the analyzer's (analyzer/src/Crystallinity.cpp, the one implementation): with --db
+they are read from the store's configuration_results, and a configuration whose stored analyses
+have none at these thresholds (stored before the store knew the descriptor, or other thresholds)
+is analysed by arches-analyzer from its stored bytes; a .pb file goes through arches-analyzer.
+docs/crystallinity.md gives the method, the thresholds and the validation.
 """
 import argparse
 import json
-import math
 import os
 import sqlite3
+import subprocess
 import sys
+import tempfile
 
-import numpy as np
-
-L = 6
+HERE = os.path.dirname(os.path.abspath(__file__))
+BUILD = os.path.join(HERE, "..", os.environ.get("ARCHES_BUILD_DIR", "build"))
 DEFAULT_CUTOFF = 1.30      # σ; first minimum of g(r), amorphous and crystallised alike (docs/crystallinity.md)
 DEFAULT_BOND = 0.7         # ten Wolde–Frenkel: normalised q6(i)·q6(j)* above this is a solid-like bond
 DEFAULT_MIN_BONDS = 7      # a sphere with at least this many solid-like bonds is crystalline
+# The analyzer's per-configuration fields and the store's columns of the same name.
+FIELDS = ("n_mobile", "n_crystalline", "crystalline_fraction", "largest_crystal", "largest_crystal_z_min",
+          "largest_crystal_z_max", "q6_global", "q6_mean", "q6_neighbours_mean", "crystal_bonds",
+          "crystal_bonds_horizontal", "crystal_bonds_aligned")
 
 
 class InputError(ValueError):
     """A configuration source or option that cannot be analysed; the message names it."""
 
 
-# ----------------------------------------------------------------------------- spherical harmonics
+# ----------------------------------------------------------------------------- the analyzer's numbers
 
-def associated_legendre(l, x):
-    """P_l^m(x) for m = 0..l with the Condon–Shortley phase; returns an array (l+1, len(x)).
-
-    Upward recurrence in l at fixed m, started from the closed form of P_m^m: stable for l = 6."""
-    x = np.asarray(x, dtype=float)
-    s = np.sqrt(np.clip(1.0 - x * x, 0.0, None))
-    out = np.zeros((l + 1,) + x.shape)
-    pmm = np.ones_like(x)
-    for m in range(l + 1):
-        if m > 0:
-            pmm = -pmm * (2 * m - 1) * s          # P_m^m = -(2m-1) sqrt(1-x²) P_{m-1}^{m-1}
-        if m == l:
-            out[m] = pmm
-            continue
-        p_prev, p_cur = pmm, x * (2 * m + 1) * pmm   # P_{m+1}^m
-        for ll in range(m + 2, l + 1):
-            p_prev, p_cur = p_cur, ((2 * ll - 1) * x * p_cur - (ll + m - 1) * p_prev) / (ll - m)
-        out[m] = p_cur
-    return out
-
-
-def spherical_harmonics(l, unit):
-    """Y_l^m(r̂) for m = 0..l of unit vectors (k, 3); (k, l+1) complex. Negative m follow from
-    Y_l^{-m} = (-1)^m conj(Y_l^m), so they are never stored."""
-    unit = np.atleast_2d(unit)
-    cos_t = np.clip(unit[:, 2], -1.0, 1.0)
-    phi = np.arctan2(unit[:, 1], unit[:, 0])
-    p = associated_legendre(l, cos_t)            # (l+1, k)
-    m = np.arange(l + 1)
-    norm = np.array([math.sqrt((2 * l + 1) / (4 * math.pi) * math.factorial(l - k) / math.factorial(l + k))
-                     for k in m])
-    return (norm[:, None] * p * np.exp(1j * m[:, None] * phi[None, :])).T
-
-
-def full_dot(a, b):
-    """Σ_{m=-l..l} a_m conj(b_m) from the m >= 0 halves (rows of a and b): the -m terms are the
-    complex conjugates of the +m terms, so the sum is real."""
-    return (a[..., 0] * np.conj(b[..., 0])).real + 2.0 * (a[..., 1:] * np.conj(b[..., 1:])).real.sum(axis=-1)
-
-
-# ----------------------------------------------------------------------------- neighbours
-
-def neighbour_pairs(pos, lx, ly, cutoff):
-    """All pairs (i < j) closer than cutoff with minimum image in x and y (periodic box) and none
-    in z (the bed is open upward). Spheres are sorted by height so each block of rows only meets
-    the spheres within cutoff of its height window: memory stays O(N · slab) at N = 8800."""
-    n = len(pos)
-    order = np.argsort(pos[:, 2], kind="stable")
-    z = pos[order, 2]
-    box = np.array([lx, ly])
-    ii, jj, dd = [], [], []
-    block = 256
-    for start in range(0, n, block):
-        rows = np.arange(start, min(start + block, n))
-        hi = np.searchsorted(z, z[rows[-1]] + cutoff, side="right")
-        cols = np.arange(start, hi)                   # j >= start: each pair once (kept when j > i)
-        d = pos[order[cols]][None, :, :] - pos[order[rows]][:, None, :]
-        d[..., :2] -= box * np.round(d[..., :2] / box)
-        r2 = np.einsum("abk,abk->ab", d, d)
-        a, b = np.nonzero((r2 < cutoff * cutoff) & (cols[None, :] > rows[:, None]))
-        ii.append(order[rows[a]])
-        jj.append(order[cols[b]])
-        dd.append(d[a, b])
-    if not ii:
-        return np.zeros(0, int), np.zeros(0, int), np.zeros((0, 3))
-    return np.concatenate(ii), np.concatenate(jj), np.concatenate(dd)
-
-
-def pair_distribution(pos, n_mobile, lx, ly, rmax, dr, zlo, zhi):
-    """g(r) of mobile spheres with centres in the slab [zlo, zhi] against every sphere, normalised by
-    the slab's own number density (ideal-gas shells): enough to locate the first minimum."""
-    i, j, d = neighbour_pairs(pos, lx, ly, rmax)
-    r = np.linalg.norm(d, axis=1)
-    in_slab = (pos[:, 2] >= zlo) & (pos[:, 2] <= zhi) & (np.arange(len(pos)) < n_mobile)
-    counts = np.zeros(int(round(rmax / dr)))
-    for a, b in ((i, j), (j, i)):
-        sel = in_slab[a]
-        np.add.at(counts, np.minimum((r[sel] / dr).astype(int), len(counts) - 1), 1)
-    n_centres = max(int(in_slab.sum()), 1)
-    density = n_centres / (lx * ly * (zhi - zlo))
-    edges = np.arange(len(counts) + 1) * dr
-    shell = 4.0 / 3.0 * math.pi * (edges[1:] ** 3 - edges[:-1] ** 3)
-    return edges[:-1] + dr / 2, counts / (n_centres * density * shell)
-
-
-# ----------------------------------------------------------------------------- bond order
-
-def analyse(mobile, base, lx, ly, diameter=1.0, cutoff=DEFAULT_CUTOFF, bond=DEFAULT_BOND,
-            min_bonds=DEFAULT_MIN_BONDS):
-    """Bond-order analysis of one packing. Lengths in the caller's units; cutoff in σ.
-
-    Base spheres are neighbours (they shape the q6 of the first layer) but get no q6 themselves:
-    their half-space environment would never look like a crystal, and they are not classified."""
-    mobile = np.asarray(mobile, float).reshape(-1, 3)
-    base = np.asarray(base, float).reshape(-1, 3)
-    n = len(mobile)
-    if n == 0:
-        raise InputError("configuration has no mobile spheres")
-    if cutoff <= 0 or not (-1.0 <= bond <= 1.0) or min_bonds < 1:
-        raise InputError(f"bad thresholds: cutoff {cutoff}, bond {bond}, min bonds {min_bonds}")
-    pos = np.vstack([mobile, base])
-    i, j, d = neighbour_pairs(pos, lx, ly, cutoff * diameter)
-    unit = d / np.linalg.norm(d, axis=1)[:, None]
-    y = spherical_harmonics(L, unit)               # bond i -> j; j -> i is Y(-r̂) = (-1)^l Y(r̂) = Y(r̂)
-    qsum = np.zeros((len(pos), L + 1), complex)
-    np.add.at(qsum, i, y)
-    np.add.at(qsum, j, y)
-    nb = np.bincount(i, minlength=len(pos)) + np.bincount(j, minlength=len(pos))
-    q = qsum / np.maximum(nb, 1)[:, None]
-    norm2 = full_dot(q, q)
-    q6 = np.sqrt(4 * math.pi / (2 * L + 1) * norm2)
-
-    # Solid-like bonds: between mobile spheres, both with neighbours.
-    mm = (i < n) & (j < n) & (nb[i] > 0) & (nb[j] > 0)
-    im, jm = i[mm], j[mm]
-    dots = full_dot(q[im], q[jm]) / np.sqrt(norm2[im] * norm2[jm])
-    solid = dots > bond
-    n_solid = np.bincount(im[solid], minlength=n) + np.bincount(jm[solid], minlength=n)
-    crystalline = n_solid[:n] >= min_bonds
-
-    # Largest cluster of crystalline spheres linked by neighbour pairs (union–find).
-    parent = np.arange(n)
-
-    def root(a):
-        while parent[a] != a:
-            parent[a] = parent[parent[a]]
-            a = parent[a]
-        return a
-
-    for a, b in zip(im, jm):
-        if crystalline[a] and crystalline[b]:
-            ra, rb = root(a), root(b)
-            if ra != rb:
-                parent[max(ra, rb)] = min(ra, rb)
-    members = np.nonzero(crystalline)[0]
-    largest = np.zeros(0, int)
-    if len(members):
-        roots = np.array([root(a) for a in members])
-        labels, counts = np.unique(roots, return_counts=True)
-        largest = members[roots == labels[np.argmax(counts)]]
-
-    # Orientation of the crystal against the box: FCC with its (100) square layers lying flat and
-    # aligned with x and y (what a 6σ box commensurate with spacing σ invites) has 1/3 of its
-    # crystal–crystal bonds horizontal, all of them within 10° of an axis; a crystallite of random
-    # orientation has few horizontal bonds and 2/9 of those near an axis.
-    xx = crystalline[im] & crystalline[jm]
-    u = d[mm][xx] / np.linalg.norm(d[mm][xx], axis=1)[:, None] if xx.any() else np.zeros((0, 3))
-    flat = np.abs(u[:, 2]) < 0.15
-    azimuth = np.degrees(np.arctan2(u[flat, 1], u[flat, 0])) % 90.0
-    aligned = np.minimum(azimuth, 90.0 - azimuth) < 10.0
-    # Global Q6 over every mobile-centred bond, the usual order parameter of the whole packing.
-    mobile_sum = qsum[:n].sum(axis=0) / max(int(nb[:n].sum()), 1)
-    q6_global = math.sqrt(4 * math.pi / (2 * L + 1) * full_dot(mobile_sum, mobile_sum))
-
-    zc = mobile[largest, 2] / diameter if len(largest) else np.zeros(0)
-    # Crystalline fraction in 5σ slabs from the floor: where a crystal sits in the bed.
-    slab = np.floor(mobile[:, 2] / (5.0 * diameter)).astype(int)
-    profile = [float(crystalline[slab == k].mean()) if (slab == k).any() else None
-               for k in range(int(slab.max()) + 1)]
+def row_from(values, defined=True):
+    """One configuration's table row from the analyzer's fields (an Analysis or a store row). The
+    crystal's orientation as the documentation defines it: `flat`, the share of crystal bonds that
+    are horizontal, and `axis`, the share of those within 10° of x or y (None without such bonds)."""
+    if not defined:
+        return {"n_mobile": int(values.get("n_mobile") or 0), "defined": False, "crystalline_fraction": None,
+                "n_crystalline": None, "largest_cluster": None, "cluster_zmin": None, "cluster_zmax": None,
+                "Q6": None, "q6_mean": None, "neighbours_mean": None, "crystal_bonds": None,
+                "crystal_bonds_horizontal": None, "horizontal_axis_aligned": None}
+    get = lambda k: values.get(k) or 0
+    bonds, horizontal, aligned = int(get("crystal_bonds")), int(get("crystal_bonds_horizontal")), \
+        int(get("crystal_bonds_aligned"))
+    largest = int(get("largest_crystal"))
     return {
-        "n_mobile": n,
-        "crystalline_fraction": float(crystalline.mean()),
-        "n_crystalline": int(crystalline.sum()),
-        "largest_cluster": int(len(largest)),
-        "cluster_zmin": float(zc.min()) if len(zc) else None,
-        "cluster_zmax": float(zc.max()) if len(zc) else None,
-        "Q6": q6_global,
-        "q6_mean": float(q6[:n][nb[:n] > 0].mean()),
-        "neighbours_mean": float(nb[:n].mean()),
-        "bed_top": float(mobile[:, 2].max() / diameter),
-        "crystal_bonds": int(xx.sum()),
-        "crystal_bonds_horizontal": float(flat.mean()) if len(u) else None,
-        "horizontal_axis_aligned": float(aligned.mean()) if flat.any() else None,
-        "horizontal_azimuth_mod90_hist": np.histogram(azimuth, bins=9, range=(0.0, 90.0))[0].tolist(),
-        "profile_5sigma": profile,
-        "crystalline": crystalline,
-        "q6": q6[:n],
+        "n_mobile": int(get("n_mobile")),
+        "defined": True,
+        "crystalline_fraction": float(get("crystalline_fraction")),
+        "n_crystalline": int(get("n_crystalline")),
+        "largest_cluster": largest,
+        "cluster_zmin": float(get("largest_crystal_z_min")) if largest else None,
+        "cluster_zmax": float(get("largest_crystal_z_max")) if largest else None,
+        "Q6": float(get("q6_global")),
+        "q6_mean": float(get("q6_mean")),
+        "neighbours_mean": float(get("q6_neighbours_mean")),
+        "crystal_bonds": bonds,
+        "crystal_bonds_horizontal": horizontal / bonds if bonds else None,
+        "horizontal_axis_aligned": aligned / horizontal if horizontal else None,
     }
 
 
-# ----------------------------------------------------------------------------- inputs
+def threshold_options(t):
+    return ["--crystal-cutoff", repr(t["cutoff"]), "--crystal-bond", repr(t["bond"]),
+            "--crystal-min-bonds", str(t["min_bonds"])]
+
+
+def run_analyzer(analyzer, path, only, thresholds):
+    """arches-analyzer analyze on a configuration file (binary or JSON): its analyses, a list."""
+    if not os.path.exists(analyzer):
+        raise InputError(f"no analyzer at {analyzer}: build it (cmake --build build --target arches-analyzer) "
+                         "or give --analyzer / ARCHES_ANALYZER")
+    command = [analyzer, "analyze", "--input", path, "--only", only] + threshold_options(thresholds)
+    done = subprocess.run(command, capture_output=True, text=True)
+    if done.returncode != 0:
+        raise InputError(f"{' '.join(command)} failed ({done.returncode}): {done.stderr.strip()}")
+    out = json.loads(done.stdout)
+    return out if isinstance(out, list) else [out]
+
+
+def in_cycles(cycle, cycles):
+    return cycles[0] <= cycle <= cycles[1]
+
+
+def rows_from_pb(path, analyzer, thresholds, cycles):
+    if not os.path.exists(path):
+        raise InputError(f"no configuration file at {path}")
+    rows = []
+    for a in run_analyzer(analyzer, path, "crystallinity", thresholds):
+        cycle = int(a.get("cycle", 0))
+        if in_cycles(cycle, cycles):
+            rows.append({**row_from(a, a.get("crystallinity_defined", False)), "config_id": None, "analysis_id": None,
+                         "run_id": a.get("run_id", ""), "sequence": int(a.get("sequence", 0)), "cycle": cycle})
+    return rows
+
+
+def effective_thresholds(request_json):
+    """The thresholds an analysis was made with, from its stored request (0 or absent: the defaults)."""
+    r = json.loads(request_json or "{}")
+    if not r.get("crystallinity"):
+        return None
+    return {"cutoff": float(r.get("crystal_cutoff") or DEFAULT_CUTOFF), "bond": float(r.get("crystal_bond") or DEFAULT_BOND),
+            "min_bonds": int(r.get("crystal_min_bonds") or DEFAULT_MIN_BONDS)}
+
+
+def same_thresholds(a, b):
+    return a is not None and abs(a["cutoff"] - b["cutoff"]) < 1e-12 and abs(a["bond"] - b["bond"]) < 1e-12 \
+        and a["min_bonds"] == b["min_bonds"]
+
 
 def load_bindings(path):
     sys.path.insert(0, path)
     try:
         from arches.v1 import configuration_pb2
+        from google.protobuf import json_format
     except ImportError as e:
         raise InputError(f"cannot import the arches.v1 bindings from {path}: {e} "
                          "(build them: cmake --build build --target arches_python_bindings)") from e
-    return configuration_pb2
+    return configuration_pb2, json_format
 
 
-def read_varint(data, pos):
-    value, shift = 0, 0
-    while True:
-        if pos >= len(data):
-            return None, pos
-        byte = data[pos]
-        pos += 1
-        value |= (byte & 0x7F) << shift
-        if not byte & 0x80:
-            return value, pos
-        shift += 7
-        if shift > 63:
-            raise InputError(f"varint longer than 10 bytes at offset {pos}")
+def analyse_stored(db, config_ids, only, thresholds, analyzer, bindings):
+    """The analyzer's analyses of stored configurations, from their raw bytes, by config_id."""
+    configuration_pb2, json_format = load_bindings(bindings)
+    with tempfile.TemporaryDirectory() as tmp:
+        path = os.path.join(tmp, "configurations.json")
+        with open(path, "w") as f:
+            for config_id in config_ids:
+                message = configuration_pb2.Configuration()
+                message.ParseFromString(db.execute("SELECT raw FROM configurations WHERE config_id = ?",
+                                                   (config_id,)).fetchone()[0])
+                f.write(json_format.MessageToJson(message, preserving_proto_field_name=True, indent=None) + "\n")
+        analyses = run_analyzer(analyzer, path, only, thresholds)
+    if len(analyses) != len(config_ids):
+        raise InputError(f"the analyzer returned {len(analyses)} analyses for {len(config_ids)} configurations")
+    return dict(zip(config_ids, analyses))
 
 
-def frames_from_pb(path, configuration_pb2):
-    """Length-delimited Configuration messages; a last frame still being written is skipped."""
-    with open(path, "rb") as f:
-        data = f.read()
-    pos = 0
-    while pos < len(data):
-        size, body = read_varint(data, pos)
-        if size is None or body + size > len(data):
-            print(f"crystallinity: {path}: incomplete frame at byte {pos} left out", file=sys.stderr)
-            return
-        message = configuration_pb2.Configuration()
-        message.ParseFromString(data[body:body + size])
-        pos = body + size
-        yield None, message
-
-
-def frames_from_db(path, run, configuration_pb2):
+def open_store(path):
     if not os.path.exists(path):
         raise InputError(f"no store database at {path}")
-    db = sqlite3.connect(f"file:{path}?mode=ro", uri=True)
-    query = "SELECT config_id, raw FROM configurations"
+    return sqlite3.connect(f"file:{path}?mode=ro", uri=True)
+
+
+def selected_configurations(db, run, cycles):
+    query = "SELECT config_id, run_id, sequence, cycle FROM configurations"
     args = ()
     if run:
         query += " WHERE run_id = ?"
         args = (run,)
-    for config_id, raw in db.execute(query + " ORDER BY run_id, sequence", args):
-        message = configuration_pb2.Configuration()
-        message.ParseFromString(raw)
-        yield config_id, message
+    return [r for r in db.execute(query + " ORDER BY run_id, sequence", args) if in_cycles(r[3], cycles)]
 
+
+def rows_from_db(path, run, analysis, analyzer, bindings, thresholds, cycles):
+    """Stored crystallinity where an analysis at these thresholds holds it (--analysis, else the
+    newest such analysis of each configuration); the analyzer on the stored bytes for the rest."""
+    db = open_store(path)
+    configs = selected_configurations(db, run, cycles)
+    columns = {r[1] for r in db.execute("PRAGMA table_info(configuration_results)")}
+    stored = {}
+    if "crystalline_fraction" in columns:          # a store of schema version 5 or later
+        query = (f"SELECT r.config_id, r.analysis_id, a.request, {', '.join('r.' + f for f in FIELDS)} "
+                 "FROM configuration_results r JOIN analyses a ON a.analysis_id = r.analysis_id "
+                 "WHERE r.crystalline_fraction IS NOT NULL")
+        args = ()
+        if analysis is not None:
+            query += " AND r.analysis_id = ?"
+            args = (analysis,)
+        for config_id, analysis_id, request, *values in db.execute(query + " ORDER BY r.analysis_id", args):
+            if same_thresholds(effective_thresholds(request), thresholds):
+                stored[config_id] = (analysis_id, dict(zip(FIELDS, values)))   # the newest wins
+    missing = [c[0] for c in configs if c[0] not in stored]
+    computed = {}
+    if missing:
+        print(f"crystallinity: {len(missing)} of {len(configs)} configurations have no stored crystallinity at "
+              "these thresholds; analysing their stored bytes with arches-analyzer (arches-store replay stores it)",
+              file=sys.stderr)
+        computed = analyse_stored(db, missing, "crystallinity", thresholds, analyzer, bindings)
+    rows = []
+    for config_id, run_id, sequence, cycle in configs:
+        if config_id in stored:
+            analysis_id, values = stored[config_id]
+            row = row_from(values)
+        else:
+            analysis_id, a = None, computed[config_id]
+            row = row_from(a, a.get("crystallinity_defined", False))
+        rows.append({**row, "config_id": config_id, "analysis_id": analysis_id, "run_id": run_id,
+                     "sequence": int(sequence), "cycle": int(cycle)})
+    return rows
+
+
+def pair_distribution(args, thresholds, cycles):
+    """g(r) of the first selected configuration, from the analyzer: (analysis, [(r, g)])."""
+    if args.pb:
+        if not os.path.exists(args.pb):
+            raise InputError(f"no configuration file at {args.pb}")
+        chosen = [a for a in run_analyzer(args.analyzer, args.pb, "pair_distribution", thresholds)
+                  if in_cycles(int(a.get("cycle", 0)), cycles)]
+    else:
+        db = open_store(args.db)
+        configs = selected_configurations(db, args.run, cycles)[:1]
+        chosen = list(analyse_stored(db, [c[0] for c in configs], "pair_distribution", thresholds, args.analyzer,
+                                     args.bindings).values())
+    if not chosen:
+        raise InputError("no configuration selected")
+    a = chosen[0]
+    g, width = a.get("pair_distribution", []), float(a.get("pair_distribution_bin", 0))
+    if not g:
+        raise InputError(f"{a.get('run_id')}#{a.get('sequence')}: no g(r): no centre lies 3σ from the floor and the "
+                         "top, or the box is narrower than 5σ")
+    return a, [((k + 0.5) * width, v) for k, v in enumerate(g)]
+
+
+# ----------------------------------------------------------------------------- the φ series
 
 def read_cycle_phi(path):
     """cycle -> φ from a generator's per-cycle CSV (a half-written last line is ignored)."""
@@ -294,6 +248,7 @@ def compaction_events(phi_by_cycle, excess, merge_gap=0):
     The steady-state mean is the mean over cycles outside events, found by iterating (the plain mean
     of a series with a 1000-cycle event at +0.05 sits 0.01 too high and would hide half the event).
     Runs separated by at most `merge_gap` cycles below the threshold count as one event."""
+    import numpy as np
     cycles = np.array(sorted(phi_by_cycle))
     phi = np.array([phi_by_cycle[c] for c in cycles])
     if len(phi) == 0:
@@ -330,11 +285,12 @@ def compaction_events(phi_by_cycle, excess, merge_gap=0):
 # ----------------------------------------------------------------------------- main
 
 def main(argv=None):
-    here = os.path.dirname(os.path.abspath(__file__))
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("pb", nargs="?", help="length-delimited arches.v1.Configuration file")
-    parser.add_argument("--db", help="store database (configurations.raw) instead of a .pb file")
+    parser.add_argument("--db", help="store database instead of a .pb file")
     parser.add_argument("--run", help="with --db: only this run id")
+    parser.add_argument("--analysis", type=int, help="with --db: read this analysis's stored crystallinity "
+                        "(default: the newest analysis of each configuration that has it at these thresholds)")
     parser.add_argument("--csv", help="the generator's per-cycle CSV: φ per configuration and compaction events")
     parser.add_argument("--cutoff", type=float, default=DEFAULT_CUTOFF, help="neighbour cut-off in σ (%(default)s)")
     parser.add_argument("--bond", type=float, default=DEFAULT_BOND,
@@ -348,63 +304,56 @@ def main(argv=None):
     parser.add_argument("--cycles", metavar="FIRST:LAST", help="only configurations with FIRST <= cycle <= LAST")
     parser.add_argument("--merge-gap", type=int, default=20,
                         help="with --csv: runs above the threshold this many cycles apart or less are one event (%(default)s)")
-    parser.add_argument("--gr", action="store_true", help="print g(r) of the first configuration and stop")
+    parser.add_argument("--gr", action="store_true", help="print g(r) of the first selected configuration and stop")
     parser.add_argument("--sql", action="store_true",
                         help="print SQL that records the crystallised configurations in a table `crystallised` "
                              "(run_id, cycle, config_id, fraction) for excluding them in store queries")
     parser.add_argument("--json", action="store_true", help="one JSON document on stdout instead of the table")
-    parser.add_argument("--bindings", default=os.path.join(here, "..", os.environ.get("ARCHES_BUILD_DIR", "build"),
-                                                           "python"))
+    parser.add_argument("--analyzer", default=os.environ.get("ARCHES_ANALYZER",
+                                                             os.path.join(BUILD, "analyzer", "arches-analyzer")),
+                        help="arches-analyzer (default: $ARCHES_ANALYZER, else the build tree's)")
+    parser.add_argument("--bindings", default=os.path.join(BUILD, "python"),
+                        help="with --db: the generated Python bindings, to hand stored bytes to the analyzer")
     args = parser.parse_args(argv)
     if bool(args.pb) == bool(args.db):
         parser.error("give exactly one input: a .pb file or --db")
+    thresholds = {"cutoff": args.cutoff, "bond": args.bond, "min_bonds": args.min_bonds}
     try:
-        configuration_pb2 = load_bindings(args.bindings)
-        if args.pb and not os.path.exists(args.pb):
-            raise InputError(f"no configuration file at {args.pb}")
-        source = frames_from_pb(args.pb, configuration_pb2) if args.pb else \
-            frames_from_db(args.db, args.run, configuration_pb2)
-        phi = read_cycle_phi(args.csv) if args.csv else {}
-        first, last = 0, float("inf")
+        if not (args.cutoff > 0 and -1.0 <= args.bond <= 1.0 and args.min_bonds >= 1):
+            raise InputError(f"bad thresholds: cutoff {args.cutoff}, bond {args.bond}, min bonds {args.min_bonds}")
+        cycles = (0, float("inf"))
         if args.cycles:
             try:
                 a, b = args.cycles.split(":")
-                first, last = int(a or 0), float(b) if b else float("inf")
+                cycles = (int(a or 0), float(b) if b else float("inf"))
             except ValueError as e:
                 raise InputError(f"--cycles wants FIRST:LAST, got {args.cycles!r}") from e
-        rows = []
-        for config_id, c in source:
-            if not first <= c.cycle <= last:
-                continue
-            sigma = c.diameter or 1.0
-            mobile = np.array(c.positions).reshape(-1, 3)
-            base = np.array(c.base_positions).reshape(-1, 3)
-            if args.gr:
-                pos = np.vstack([mobile, base])
-                top = mobile[:, 2].max()
-                r, g = pair_distribution(pos, len(mobile), c.box.lx, c.box.ly, 2.5 * sigma, 0.02 * sigma,
-                                         3 * sigma, top - 3 * sigma)
-                print(f"# g(r) of {c.run_id}#{c.sequence} (cycle {c.cycle}), centres 3σ from base and top")
-                for rr, gg in zip(r, g):
-                    print(f"{rr / sigma:.3f} {gg:.4f}")
-                return 0
-            res = analyse(mobile, base, c.box.lx, c.box.ly, sigma, args.cutoff, args.bond, args.min_bonds)
-            res.pop("crystalline")
-            res.pop("q6")
-            res.update({"config_id": config_id, "run_id": c.run_id, "sequence": int(c.sequence),
-                        "cycle": int(c.cycle), "phi": phi.get(int(c.cycle))})
-            rows.append(res)
-    except (InputError, OSError) as e:
+        if args.gr:
+            a, g = pair_distribution(args, thresholds, cycles)
+            print(f"# g(r) of {a.get('run_id')}#{a.get('sequence')} (cycle {a.get('cycle')}), mobile centres 3σ "
+                  "above the floor and below the top against every sphere; r in the configuration's length unit")
+            for r, v in g:
+                print(f"{r:.3f} {v:.4f}")
+            return 0
+        phi = read_cycle_phi(args.csv) if args.csv else {}
+        rows = rows_from_pb(args.pb, args.analyzer, thresholds, cycles) if args.pb else \
+            rows_from_db(args.db, args.run, args.analysis, args.analyzer, args.bindings, thresholds, cycles)
+        for r in rows:
+            r["phi"] = phi.get(r["cycle"])
+    except (InputError, OSError, sqlite3.Error) as e:
         print(f"crystallinity: {e}", file=sys.stderr)
         return 2
 
-    crystallised = [r for r in rows if r["crystalline_fraction"] > args.crystallised]
+    measured = [r for r in rows if r["defined"]]
+    crystallised = [r for r in measured if r["crystalline_fraction"] > args.crystallised]
+    fractions = [r["crystalline_fraction"] for r in measured]
     summary = {
         "configurations": len(rows),
+        "undefined": len(rows) - len(measured),
         "crystallised": len(crystallised),
         "crystallised_cycles": [r["cycle"] for r in crystallised],
-        "mean_crystalline_fraction": float(np.mean([r["crystalline_fraction"] for r in rows])) if rows else None,
-        "max_crystalline_fraction": max((r["crystalline_fraction"] for r in rows), default=None),
+        "mean_crystalline_fraction": sum(fractions) / len(fractions) if fractions else None,
+        "max_crystalline_fraction": max(fractions, default=None),
         "thresholds": {"cutoff_sigma": args.cutoff, "bond": args.bond, "min_bonds": args.min_bonds,
                        "crystallised_fraction": args.crystallised},
     }
@@ -423,22 +372,26 @@ def main(argv=None):
         print()
         return 0
 
-    print(f"{'id':>6} {'seq':>4} {'cycle':>6} {'phi':>7} {'xtal':>7} {'largest':>7} {'z range (σ)':>13} "
+    print(f"{'id':>6} {'seq':>4} {'cycle':>6} {'phi':>7} {'xtal':>7} {'largest':>7} {'z range':>13} "
           f"{'Q6':>7} {'<q6>':>6} {'<nb>':>5} {'flat':>5} {'axis':>5}")
     opt = lambda v: f"{v:5.2f}" if v is not None else "    -"
     for r in rows:
-        zr = f"{r['cluster_zmin']:5.1f}-{r['cluster_zmax']:<5.1f}" if r["largest_cluster"] else "-"
         ph = f"{r['phi']:.4f}" if r["phi"] is not None else "-"
         cid = r["config_id"] if r["config_id"] is not None else "-"
+        if not r["defined"]:
+            print(f"{cid:>6} {r['sequence']:>4} {r['cycle']:>6} {ph:>7}   (undefined: box narrower than twice "
+                  "the cut-off)")
+            continue
+        zr = f"{r['cluster_zmin']:5.1f}-{r['cluster_zmax']:<5.1f}" if r["largest_cluster"] else "-"
         print(f"{cid:>6} {r['sequence']:>4} {r['cycle']:>6} {ph:>7} {r['crystalline_fraction']:7.4f} "
               f"{r['largest_cluster']:>7} {zr:>13} {r['Q6']:7.4f} {r['q6_mean']:6.3f} {r['neighbours_mean']:5.2f} "
               f"{opt(r['crystal_bonds_horizontal'])} {opt(r['horizontal_axis_aligned'])}")
-    if rows:
+    if measured:
         print(f"# {summary['configurations']} configurations, {summary['crystallised']} crystallised "
               f"(crystalline fraction > {args.crystallised}); mean fraction "
               f"{summary['mean_crystalline_fraction']:.4f}, max {summary['max_crystalline_fraction']:.4f}")
     else:
-        print("# no configurations selected")
+        print("# no configurations selected" if not rows else "# no configuration with a defined crystallinity")
     if crystallised:
         print("# crystallised cycles:", " ".join(str(c) for c in summary["crystallised_cycles"]))
     if phi:

@@ -38,15 +38,18 @@ if(TARGET arches-generator AND TARGET arches-analyzer AND TARGET arches-store)
                        ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;ARCHES_SMALL_DATA=${small_data}")
 endif()
 
-# Bond-order crystallinity (scripts/crystallinity.py): harmonics against closed forms, FCC / ideal-gas
-# references, and a fresh sequential deposit when the generator is built.
+# Bond-order crystallinity (scripts/crystallinity.py, reading the analyzer's numbers): rows and
+# events by hand, a fresh sequential deposit through the analyzer, and the small store read from SQL
+# and through the analyzer, when the executables are built.
 add_test(NAME figures.crystallinity
          COMMAND ${ARCHES_PYTHON} -m unittest -v test_crystallinity
          WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
-set_tests_properties(figures.crystallinity PROPERTIES TIMEOUT 60
+set_tests_properties(figures.crystallinity PROPERTIES TIMEOUT 120
                      ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;ARCHES_PYTHON_BINDINGS=${CMAKE_BINARY_DIR}/python")
-if(TARGET arches-generator)
-  set_property(TEST figures.crystallinity APPEND PROPERTY ENVIRONMENT "ARCHES_GENERATOR=$<TARGET_FILE:arches-generator>")
+if(TARGET arches-generator AND TARGET arches-analyzer AND TARGET arches-store)
+  set_property(TEST figures.crystallinity APPEND PROPERTY ENVIRONMENT
+               "ARCHES_GENERATOR=$<TARGET_FILE:arches-generator>;ARCHES_ANALYZER=$<TARGET_FILE:arches-analyzer>;ARCHES_SMALL_DATA=${small_data}")
+  set_tests_properties(figures.crystallinity PROPERTIES FIXTURES_REQUIRED figures_small_db)
 endif()
 
 # Coordination from the contact lists (scripts/coordination.py) on hand-built configurations.

@@ -1,142 +1,64 @@
-"""Tests of scripts/crystallinity.py: the l = 6 harmonics against closed forms and the bond-order
-analysis on references whose answer is known (FCC crystals, an ideal gas, the sequential deposit)."""
+"""Tests of scripts/crystallinity.py, which reads the analyzer's bond-order numbers (the geometry
+itself is tested in tests/analyzer/Crystallinity_TEST.cpp): the table row from the analyzer's
+fields, the thresholds of a stored analysis, the compaction events of a φ series, and the script
+end to end on a fresh sequential deposit (through arches-analyzer) and on the small store (read
+from SQL, and through the analyzer from the stored bytes, which must give the stored numbers)."""
 
-import math
+import json
 import os
+import shutil
+import sqlite3
 import subprocess
 import sys
+import tempfile
 import unittest
 from pathlib import Path
-
-import numpy as np
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "scripts"))
 
 import crystallinity as cx  # noqa: E402
 
-
-def fcc_100_layers(nx, ny, layers, sigma=1.0):
-    """FCC with (100) planes horizontal: square layers of spacing σ, σ/√2 apart, every other layer
-    shifted by (σ/2, σ/2); nearest neighbours at σ. The layer fits a box of nx σ × ny σ."""
-    pts = []
-    for k in range(layers):
-        shift = 0.5 * sigma * (k % 2)
-        for a in range(nx):
-            for b in range(ny):
-                pts.append((a * sigma + shift, b * sigma + shift, 0.5 * sigma + k * sigma / math.sqrt(2)))
-    return np.array(pts)
+SCRIPT = str(ROOT / "scripts" / "crystallinity.py")
+BINDINGS = os.environ.get("ARCHES_PYTHON_BINDINGS", str(ROOT / "build" / "python"))
+ANALYZER = os.environ.get("ARCHES_ANALYZER")
+SMALL = os.environ.get("ARCHES_SMALL_DATA")
 
 
-def random_rotation(rng):
-    q = rng.normal(size=4)
-    q /= np.linalg.norm(q)
-    w, x, y, z = q
-    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+def run_script(*args):
+    command = [sys.executable, SCRIPT, *args, "--bindings", BINDINGS]
+    if ANALYZER:
+        command += ["--analyzer", ANALYZER]
+    return subprocess.run(command, capture_output=True, text=True)
 
 
-class SphericalHarmonics(unittest.TestCase):
-    def setUp(self):
-        rng = np.random.default_rng(3)
-        v = rng.normal(size=(50, 3))
-        self.unit = v / np.linalg.norm(v, axis=1)[:, None]
+class Rows(unittest.TestCase):
+    def test_flat_and_axis_are_the_shares_of_the_analyzers_bond_counts(self):
+        row = cx.row_from({"n_mobile": 2200, "n_crystalline": 300, "crystalline_fraction": 300 / 2200,
+                           "largest_crystal": 250, "largest_crystal_z_min": 1.5, "largest_crystal_z_max": 9.0,
+                           "q6_global": 0.2, "q6_mean": 0.45, "q6_neighbours_mean": 11.5, "crystal_bonds": 900,
+                           "crystal_bonds_horizontal": 300, "crystal_bonds_aligned": 75})
+        self.assertEqual(row["largest_cluster"], 250)
+        self.assertEqual((row["cluster_zmin"], row["cluster_zmax"]), (1.5, 9.0))
+        self.assertAlmostEqual(row["crystal_bonds_horizontal"], 1 / 3)
+        self.assertAlmostEqual(row["horizontal_axis_aligned"], 0.25)
+        self.assertEqual(row["Q6"], 0.2)
 
-    def test_closed_forms_of_y60_y63_y66(self):
-        y = cx.spherical_harmonics(6, self.unit)
-        x = self.unit[:, 2]
-        s = np.sqrt(1 - x * x)
-        phi = np.arctan2(self.unit[:, 1], self.unit[:, 0])
-        y60 = math.sqrt(13 / math.pi) / 32 * (231 * x ** 6 - 315 * x ** 4 + 105 * x ** 2 - 5)
-        y63 = -math.sqrt(1365 / math.pi) / 32 * s ** 3 * (11 * x ** 3 - 3 * x) * np.exp(3j * phi)
-        y66 = math.sqrt(3003 / math.pi) / 64 * s ** 6 * np.exp(6j * phi)
-        np.testing.assert_allclose(y[:, 0], y60, atol=1e-12)
-        np.testing.assert_allclose(y[:, 3], y63, atol=1e-12)
-        np.testing.assert_allclose(y[:, 6], y66, atol=1e-12)
+    def test_without_crystal_bonds_there_is_no_orientation_and_no_height(self):
+        # The proto3 JSON of an amorphous configuration: zero fields may be left out.
+        row = cx.row_from({"n_mobile": 500, "q6_global": 0.02, "q6_mean": 0.39, "q6_neighbours_mean": 10.2})
+        self.assertEqual(row["crystalline_fraction"], 0.0)
+        self.assertEqual(row["largest_cluster"], 0)
+        self.assertIsNone(row["cluster_zmin"])
+        self.assertIsNone(row["crystal_bonds_horizontal"])
+        self.assertIsNone(row["horizontal_axis_aligned"])
+        self.assertIsNone(cx.row_from({"n_mobile": 5}, defined=False)["crystalline_fraction"])
 
-    def test_addition_theorem_sum_rule(self):
-        # Σ_m |Y_6m|² = 13 / 4π for every direction.
-        y = cx.spherical_harmonics(6, self.unit)
-        np.testing.assert_allclose(cx.full_dot(y, y), 13 / (4 * math.pi), rtol=1e-12)
-
-    def test_pole_value(self):
-        y = cx.spherical_harmonics(6, np.array([[0.0, 0.0, 1.0]]))
-        self.assertAlmostEqual(y[0, 0].real, math.sqrt(13 / (4 * math.pi)), places=12)
-        self.assertLess(np.abs(y[0, 1:]).max(), 1e-14)
-
-
-class BondOrder(unittest.TestCase):
-    def test_q6_of_a_perfect_fcc_environment_is_the_known_value(self):
-        # Interior spheres of an FCC block have 12 neighbours and q6 = 0.57452.
-        pts = fcc_100_layers(6, 6, 12)
-        res = cx.analyse(pts, np.zeros((0, 3)), 6.0, 6.0, cutoff=1.2)
-        self.assertAlmostEqual(res["crystalline_fraction"], 1.0, places=12)
-        self.assertEqual(res["largest_cluster"], len(pts))
-        interior = (pts[:, 2] > 1.0) & (pts[:, 2] < pts[:, 2].max() - 0.5)
-        np.testing.assert_allclose(res["q6"][interior], 0.574524, atol=1e-5)
-        self.assertAlmostEqual(res["Q6"], 0.5745, delta=0.03)   # surfaces pull a little
-
-    def test_fcc_block_in_the_6_sigma_box_at_the_default_cutoff(self):
-        # The default 1.30σ takes in nothing beyond the 12 nearest (next shell at √2 σ).
-        pts = fcc_100_layers(6, 6, 20)
-        res = cx.analyse(pts, np.zeros((0, 3)), 6.0, 6.0)
-        self.assertEqual(res["crystalline_fraction"], 1.0)
-        self.assertAlmostEqual(res["neighbours_mean"], 12 - 8 / 20, places=12)  # top/bottom layers: 8
-        # (100) layers flat and along the axes: 4 of 12 bonds horizontal, every one on an axis.
-        self.assertAlmostEqual(res["crystal_bonds_horizontal"], (20 * 72) / (20 * 72 + 19 * 144), places=12)
-        self.assertEqual(res["horizontal_axis_aligned"], 1.0)
-
-    def test_rotated_and_shaken_fcc_crystallite_is_found_whatever_its_orientation(self):
-        rng = np.random.default_rng(7)
-        cube = np.array([(a, b, c) for a in range(-4, 5) for b in range(-4, 5) for c in range(-4, 5)
-                         if (a + b + c) % 2 == 0], float) / math.sqrt(2)    # FCC, nearest at 1
-        cube = cube[np.linalg.norm(cube, axis=1) < 3.2]
-        pts = cube @ random_rotation(rng).T + rng.normal(scale=0.04, size=cube.shape) + [50, 50, 50]
-        res = cx.analyse(pts, np.zeros((0, 3)), 100.0, 100.0)
-        interior = np.linalg.norm(cube, axis=1) < 2.0
-        self.assertTrue(res["crystalline"][interior].all())
-        self.assertGreater(res["crystalline_fraction"], 0.6)
-
-    def test_square_layers_turned_off_the_axes_are_flat_but_not_aligned(self):
-        # The conventional FCC cube, z along [001]: its (100) layers lie flat but their nearest
-        # neighbours sit along the face diagonals, 45° off x and y: 1/3 of bonds horizontal, none on an axis.
-        cube = np.array([(a, b, c) for a in range(-5, 6) for b in range(-5, 6) for c in range(0, 8)
-                         if (a + b + c) % 2 == 0], float) / math.sqrt(2)
-        res = cx.analyse(cube + [50, 50, 1], np.zeros((0, 3)), 100.0, 100.0)
-        self.assertGreater(res["crystal_bonds_horizontal"], 0.3)
-        self.assertEqual(res["horizontal_axis_aligned"], 0.0)
-
-    def test_ideal_gas_at_packing_density_has_no_crystal(self):
-        rng = np.random.default_rng(11)
-        n, lx = 2200, 6.0
-        pts = rng.uniform(size=(n, 3)) * [lx, lx, n * math.pi / 6 / 0.58 / lx ** 2]
-        res = cx.analyse(pts, np.zeros((0, 3)), lx, lx)
-        self.assertLess(res["crystalline_fraction"], 0.01)
-        self.assertLess(res["Q6"], 0.05)
-
-    def test_base_spheres_are_neighbours_but_not_classified(self):
-        pts = fcc_100_layers(6, 6, 6)
-        base, mobile = pts[pts[:, 2] < 0.6], pts[pts[:, 2] >= 0.6]
-        res = cx.analyse(mobile, base, 6.0, 6.0)
-        self.assertEqual(res["n_mobile"], len(mobile))
-        self.assertEqual(len(res["crystalline"]), len(mobile))
-        # The first mobile layer keeps its 12 neighbours thanks to the base below it.
-        self.assertAlmostEqual(res["neighbours_mean"], (12 * 4 + 8) / 5, places=12)
-
-    def test_minimum_image_across_the_periodic_sides(self):
-        # Shifting the crystal sideways by half a box must change nothing.
-        pts = fcc_100_layers(6, 6, 8)
-        a = cx.analyse(pts, np.zeros((0, 3)), 6.0, 6.0)
-        shifted = pts.copy()
-        shifted[:, :2] = np.mod(shifted[:, :2] + [3.3, 2.7], 6.0)
-        b = cx.analyse(shifted, np.zeros((0, 3)), 6.0, 6.0)
-        self.assertEqual(a["n_crystalline"], b["n_crystalline"])
-        self.assertAlmostEqual(a["Q6"], b["Q6"], places=10)
-
-    def test_bad_thresholds_are_refused_with_their_value(self):
-        with self.assertRaisesRegex(cx.InputError, "cutoff -1"):
-            cx.analyse(fcc_100_layers(2, 2, 2), np.zeros((0, 3)), 2.0, 2.0, cutoff=-1)
+    def test_a_stored_requests_thresholds_default_where_zero_or_absent(self):
+        t = cx.effective_thresholds(json.dumps({"crystallinity": True, "crystal_cutoff": 0, "crystal_min_bonds": 8}))
+        self.assertEqual(t, {"cutoff": 1.30, "bond": 0.7, "min_bonds": 8})
+        self.assertIsNone(cx.effective_thresholds(json.dumps({"sphere_states": True})), "not computed at all")
+        self.assertFalse(cx.same_thresholds(t, {"cutoff": 1.30, "bond": 0.7, "min_bonds": 7}))
 
 
 class Events(unittest.TestCase):
@@ -162,34 +84,119 @@ class Events(unittest.TestCase):
 
 class SequentialDeposit(unittest.TestCase):
     """A sequential deposit is amorphous: nothing crystalline. The deposit comes from the generator
-    (ARCHES_GENERATOR, as ctest sets it)."""
+    and the numbers from the analyzer (ARCHES_GENERATOR and ARCHES_ANALYZER, as ctest sets them)."""
 
-    BINDINGS = Path(os.environ.get("ARCHES_PYTHON_BINDINGS", ROOT / "build" / "python"))
-
-    def deposit(self, tmp):
+    def setUp(self):
         generator = os.environ.get("ARCHES_GENERATOR")
-        if generator and os.path.exists(generator):
-            out = Path(tmp) / "sequential.pb"
-            subprocess.run([generator, "sequential", "--n", "2200", "--seed", "5", "-o", str(out)],
-                           check=True, capture_output=True)
-            return out
-        self.skipTest("ARCHES_GENERATOR does not name the arches-generator executable")
+        if not (generator and os.path.exists(generator) and ANALYZER and os.path.exists(ANALYZER)):
+            self.skipTest("ARCHES_GENERATOR and ARCHES_ANALYZER do not name the executables")
+        self.tmp = tempfile.mkdtemp()
+        self.pb = os.path.join(self.tmp, "sequential.pb")
+        subprocess.run([generator, "sequential", "--n", "2200", "--seed", "5", "-o", self.pb],
+                       check=True, capture_output=True)
+
+    def tearDown(self):
+        shutil.rmtree(self.tmp)
 
     def test_sequential_deposit_is_not_crystalline(self):
-        import json
-        import tempfile
-        if not (self.BINDINGS / "arches" / "v1" / "configuration_pb2.py").exists():
-            self.skipTest(f"no python bindings in {self.BINDINGS}")
-        with tempfile.TemporaryDirectory() as tmp:
-            pb = self.deposit(tmp)
-            out = subprocess.run([sys.executable, str(ROOT / "scripts" / "crystallinity.py"), str(pb),
-                                  "--json", "--bindings", str(self.BINDINGS)],
-                                 capture_output=True, text=True, check=True).stdout
-        doc = json.loads(out)
+        done = run_script(self.pb, "--json")
+        self.assertEqual(done.returncode, 0, done.stderr)
+        doc = json.loads(done.stdout)
         self.assertGreaterEqual(doc["summary"]["configurations"], 1)
         for row in doc["configurations"]:
+            self.assertTrue(row["defined"])
             self.assertLess(row["crystalline_fraction"], 0.01)
             self.assertEqual(row["n_mobile"], 2200)
+        table = run_script(self.pb)
+        self.assertEqual(table.returncode, 0, table.stderr)
+        self.assertIn("0 crystallised", table.stdout)
+
+    def test_g_of_r_has_its_contact_peak_and_nothing_inside_contact(self):
+        done = run_script(self.pb, "--gr")
+        self.assertEqual(done.returncode, 0, done.stderr)
+        lines = [l.split() for l in done.stdout.splitlines() if not l.startswith("#")]
+        self.assertEqual(len(lines), 125)
+        r = [float(a) for a, _ in lines]
+        g = [float(b) for _, b in lines]
+        self.assertAlmostEqual(r[0], 0.01)
+        self.assertEqual(max(g[k] for k in range(len(r)) if r[k] < 0.95), 0.0)
+        self.assertTrue(0.98 < r[g.index(max(g))] < 1.06, "the peak sits at contact")
+
+
+class SmallStore(unittest.TestCase):
+    """The small store of tests/figures (ARCHES_SMALL_DATA): the script's numbers are the stored
+    columns, and the analyzer on the stored bytes gives the same numbers."""
+
+    def setUp(self):
+        if not (SMALL and ANALYZER and (Path(SMALL) / "arches.db").exists()):
+            self.skipTest("no small store (ARCHES_SMALL_DATA) or analyzer (ARCHES_ANALYZER)")
+        if not (Path(BINDINGS) / "arches" / "v1" / "configuration_pb2.py").exists():
+            self.skipTest(f"no python bindings in {BINDINGS}")
+        self.tmp = tempfile.mkdtemp()
+        self.db = os.path.join(self.tmp, "arches.db")
+        src = sqlite3.connect(str(Path(SMALL) / "arches.db"))
+        dst = sqlite3.connect(self.db)
+        src.backup(dst)
+        src.close()
+        dst.close()
+
+    def tearDown(self):
+        shutil.rmtree(self.tmp)
+
+    def rows(self, *extra):
+        done = run_script("--db", self.db, "--json", *extra)
+        self.assertEqual(done.returncode, 0, done.stderr)
+        return done, {r["config_id"]: r for r in json.loads(done.stdout)["configurations"]}
+
+    def test_the_rows_are_the_stored_columns_and_the_analyzer_agrees(self):
+        con = sqlite3.connect(self.db)
+        stored = {r[0]: r[1:] for r in con.execute(
+            "SELECT config_id, crystalline_fraction, largest_crystal, q6_global, q6_neighbours_mean, "
+            "1.0 * crystal_bonds_horizontal / NULLIF(crystal_bonds, 0) FROM configuration_results "
+            "WHERE crystalline_fraction IS NOT NULL")}
+        self.assertGreater(len(stored), 0, "the small store's analyses ask for crystallinity")
+        done, from_sql = self.rows()
+        self.assertNotIn("analysing their stored bytes", done.stderr)
+        for config_id, (fraction, largest, q6, nb, flat) in stored.items():
+            row = from_sql[config_id]
+            self.assertEqual((row["crystalline_fraction"], row["largest_cluster"], row["Q6"], row["neighbours_mean"]),
+                             (fraction, largest, q6, nb))
+            self.assertEqual(row["crystal_bonds_horizontal"], flat)
+            self.assertIsNotNone(row["analysis_id"])
+        # A store whose analyses predate the descriptor: the analyzer on the stored bytes.
+        con.execute("UPDATE configuration_results SET crystalline_fraction = NULL")
+        con.commit()
+        con.close()
+        done, computed = self.rows()
+        self.assertIn("analysing their stored bytes", done.stderr)
+        self.assertEqual(computed.keys(), from_sql.keys())
+        for config_id, row in computed.items():
+            self.assertIsNone(row["analysis_id"])
+            for key in ("crystalline_fraction", "n_crystalline", "largest_cluster", "Q6", "q6_mean",
+                        "neighbours_mean", "crystal_bonds", "crystal_bonds_horizontal", "horizontal_axis_aligned"):
+                want, got = from_sql[config_id][key], row[key]
+                if isinstance(want, float):
+                    self.assertAlmostEqual(got, want, places=12, msg=key)
+                else:
+                    self.assertEqual(got, want, key)
+
+    def test_other_thresholds_are_computed_and_sql_records_the_crystallised(self):
+        done, rows = self.rows("--min-bonds", "13")   # more bonds than a sphere has: nothing crystalline
+        self.assertIn("analysing their stored bytes", done.stderr)
+        self.assertTrue(all(r["n_crystalline"] == 0 for r in rows.values()))
+        sql = run_script("--db", self.db, "--sql", "--crystallised", "-1")   # every configuration
+        self.assertEqual(sql.returncode, 0, sql.stderr)
+        con = sqlite3.connect(self.db)
+        con.executescript(sql.stdout)
+        self.assertEqual(con.execute("SELECT COUNT(*) FROM crystallised").fetchone()[0], len(rows))
+
+    def test_bad_input_is_one_line_and_exit_2(self):
+        done = run_script("--db", os.path.join(self.tmp, "missing.db"))
+        self.assertEqual(done.returncode, 2)
+        self.assertIn("no store database", done.stderr)
+        done = run_script("--db", self.db, "--cutoff", "-1")
+        self.assertEqual(done.returncode, 2)
+        self.assertIn("bad thresholds", done.stderr)
 
 
 if __name__ == "__main__":
