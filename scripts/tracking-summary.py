@@ -4,6 +4,7 @@
 bridges against the bed's compaction, and figures of each.
 
     /usr/bin/python3 scripts/tracking-summary.py --db data/track/arches.db [--out docs/figures/tracking]
+                                                 [--store-binary build/store/arches-store]
 
 Only trackings whose frames are consecutive cycles are used for the per-step quantities. Runs
 are grouped by their preset (runs.parameters.preset), seeds averaged with standard errors.
@@ -12,7 +13,9 @@ import argparse
 import collections
 import json
 import math
+import os
 import sqlite3
+import subprocess
 import sys
 
 import numpy as np
@@ -73,6 +76,10 @@ def main():
     ap.add_argument("--threshold", type=float, default=0.5)
     ap.add_argument("--out", help="directory for the figures (PNG)")
     ap.add_argument("--taus", type=int, default=30, help="largest tau of the survival curve (cycles)")
+    ap.add_argument("--store-binary", default=os.environ.get("ARCHES_STORE", os.path.join(
+        os.path.dirname(os.path.abspath(__file__)), "..", "build", "store", "arches-store")),
+                    help="with --out: arches-store, which unwraps the drawn bridge with the analyzer's code "
+                         "(default: $ARCHES_STORE, else the build tree's)")
     args = ap.parse_args()
     con = sqlite3.connect(f"file:{args.db}?mode=ro", uri=True)
     trackings = con.execute(
@@ -157,7 +164,6 @@ def main():
 
     if not args.out:
         return
-    import os
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -210,39 +216,44 @@ def main():
           "long-lived-bridge.png")
 
 
+def unwrapped_bridge(store_binary, db, run, sequence, analysis, label):
+    """One stored bridge's members and base as one connected image, unwrapped by the analyzer
+    (`arches-store export --format bridge`), the code behind the stored θ and M."""
+    if not os.path.exists(store_binary):
+        sys.exit(f"{store_binary} not found: build arches-store or give --store-binary / ARCHES_STORE")
+    command = [store_binary, "export", "--db", db, "--run", run, "--sequence", str(sequence),
+               "--analysis", str(analysis), "--format", "bridge", "--label", str(label)]
+    done = subprocess.run(command, capture_output=True, text=True)
+    if done.returncode != 0:
+        sys.exit(f"{' '.join(command)} failed ({done.returncode}): {done.stderr.strip()}")
+    return json.loads(done.stdout)
+
+
 def longest_bridge(con, args, path, plt):
     """The longest-lived track of these trackings at its birth, half-way and at its last frame:
-    its spheres (coloured) and the bed around it (grey), seen along y."""
+    its member spheres (coloured) and the base spheres they rest on (grey), seen along y, as the
+    analyzer unwraps them across the periodic sides."""
     row = con.execute(
-        "SELECT t.tracking_id, t.track_id, k.analysis_id, k.run_id, t.born_cycle, t.last_cycle, r.box_lx, r.box_ly "
-        "FROM bridge_tracks t JOIN trackings k ON k.tracking_id = t.tracking_id JOIN runs r ON r.run_id = k.run_id "
+        "SELECT t.tracking_id, t.track_id, k.analysis_id, k.run_id, t.born_cycle, t.last_cycle "
+        "FROM bridge_tracks t JOIN trackings k ON k.tracking_id = t.tracking_id "
         "WHERE k.min_size = ? AND k.threshold = ? ORDER BY t.last_cycle - t.born_cycle DESC, t.max_size DESC LIMIT 1",
         (args.min_size, args.threshold)).fetchone()
-    tracking, track, analysis, run, born, last, lx, ly = row
+    tracking, track, analysis, run, born, last = row
     frames = con.execute(
-        "SELECT c.cycle, f.config_id, f.label FROM bridge_track_frames f JOIN configurations c "
+        "SELECT c.cycle, c.sequence, f.label FROM bridge_track_frames f JOIN configurations c "
         "ON c.config_id = f.config_id WHERE f.tracking_id = ? AND f.track_id = ? ORDER BY c.cycle",
         (tracking, track)).fetchall()
     picks = [frames[0], frames[len(frames) // 2], frames[-1]]
     fig, axes = plt.subplots(1, 3, figsize=(11, 3.8), sharey=True)
-    for ax, (cycle, config_id, label) in zip(axes, picks):
-        members = json.loads(con.execute("SELECT members FROM bridges WHERE analysis_id = ? AND config_id = ? "
-                                         "AND label = ?", (analysis, config_id, label)).fetchone()[0])
-        pos = {sid: (x, y, z) for sid, x, y, z in con.execute(
-            "SELECT sphere_id, x, y, z FROM spheres WHERE analysis_id = ? AND config_id = ?", (analysis, config_id))}
-        ref = pos[members[0]]
-
-        def near(p):  # minimum image relative to the bridge's first sphere
-            return (p[0] - lx * round((p[0] - ref[0]) / lx), p[1] - ly * round((p[1] - ref[1]) / ly), p[2])
-        mem = [near(pos[m]) for m in members]
-        cy = sum(p[1] for p in mem) / len(mem)
-        xs = [p[0] for p in mem]
-        zs = [p[2] for p in mem]
-        for sid, p in pos.items():
-            q = near(p)
-            if abs(q[1] - cy) < 1.0 and min(xs) - 2 < q[0] < max(xs) + 2 and min(zs) - 2 < q[2] < max(zs) + 2:
-                ax.add_patch(plt.Circle((q[0], q[2]), 0.5, color="0.85", ec="0.6", lw=0.4))
-        for q in mem:
+    for ax, (cycle, sequence, label) in zip(axes, picks):
+        bridge = unwrapped_bridge(args.store_binary, args.db, run, sequence, analysis, label)
+        members = bridge["member_positions"]
+        base = [p for p in bridge["base_positions"] if p is not None]  # None: the floor
+        xs = [p[0] for p in members + base]
+        zs = [p[2] for p in members + base]
+        for q in base:
+            ax.add_patch(plt.Circle((q[0], q[2]), 0.5, color="0.85", ec="0.6", lw=0.4))
+        for q in members:
             ax.add_patch(plt.Circle((q[0], q[2]), 0.5, color="tab:orange", ec="k", lw=0.6, alpha=0.9))
         ax.set_xlim(min(xs) - 2, max(xs) + 2)
         ax.set_ylim(min(zs) - 2, max(zs) + 2)
@@ -250,7 +261,8 @@ def longest_bridge(con, args, path, plt):
         ax.set_title(f"cycle {cycle} (age {cycle - born}), {len(members)} spheres", fontsize=9)
         ax.set_xlabel("x (σ)")
     axes[0].set_ylabel("z (σ)")
-    fig.suptitle(f"the longest-lived bridge: {run}, track {track}, cycles {born}–{last}", fontsize=10)
+    fig.suptitle(f"the longest-lived bridge: {run}, track {track}, cycles {born}–{last} (grey: its base)",
+                 fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
 
