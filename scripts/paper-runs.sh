@@ -330,34 +330,19 @@ PY
 }
 
 # Copies the complete length-delimited frames of $1 from frame $3 on into $2 and prints how many
-# complete frames $1 holds. A file still being written may end in a partial frame, which is left
-# out; generation is deterministic per cycle, so the frames there are those the finished run holds.
+# complete frames $1 holds (arches-store frames). A file still being written may end in a partial
+# frame, which is left out; generation is deterministic per cycle, so the frames there are those
+# the finished run holds.
 frames() {
-  /usr/bin/python3 - "$1" "$2" "$3" <<'PY'
-import os, sys
-data = open(sys.argv[1], "rb").read() if os.path.exists(sys.argv[1]) else b""
-first, pos, count, start = int(sys.argv[3]), 0, 0, None
-while True:
-    length, shift, i = 0, 0, pos
-    while i < len(data) and data[i] & 0x80:
-        length |= (data[i] & 0x7F) << shift
-        shift, i = shift + 7, i + 1
-    if i >= len(data) or i + 1 + (length | data[i] << shift) > len(data):
-        break
-    length |= data[i] << shift
-    if count == first:
-        start = pos
-    pos, count = i + 1 + length, count + 1
-open(sys.argv[2], "wb").write(data[start:pos] if start is not None else b"")
-print(count)
-PY
+  if [[ ! -f "$1" ]]; then : > "$2"; echo 0; return; fi
+  "$STORE" frames -i "$1" --from "$3" -o "$2"
 }
 
 PENDING=() STREAM=() INPUT=()
 for name in sequential "${SHAKEN[@]}"; do
   if (( PARTIAL == 0 )) && [[ ! -f "$DATA/$name.done" ]]; then die "$name is not generated"; fi
   have=$(stored "$TAG-$name") || die "cannot read $DB"
-  total=$(frames "$DATA/$name.pb" "$DATA/$name.feed.pb" "$have")
+  total=$(frames "$DATA/$name.pb" "$DATA/$name.feed.pb" "$have") || die "cannot read the frames of $DATA/$name.pb"
   if (( total == 0 )); then log "$name: no configuration written yet"; continue; fi
   if (( have > total )); then die "the store holds $have configurations of $TAG-$name but $DATA/$name.pb only $total"; fi
   if (( have == total )); then log "$name: already in the store ($have configurations)"; continue; fi

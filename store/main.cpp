@@ -1,8 +1,8 @@
 // arches-store: the pipeline's SQLite store. `serve` receives analysed results; `replay` sends
 // stored configurations back to analyzer workers under a new analysis id; `feed` streams files;
-// `export` writes a configuration for OVITO; `summary` prints what the database holds; `track`
-// follows bridges through time; `keygen` makes CURVE keys. Each lives in cli/; this file only
-// registers, parses and maps errors to exit codes.
+// `frames` counts (and slices) a file still being written; `export` writes a configuration for OVITO; `summary` prints
+// what the database holds; `track` follows bridges through time; `keygen` makes CURVE keys. Each lives in cli/; this
+// file only registers, parses and maps errors to exit codes.
 #include <functional>
 #include <stdexcept>
 #include <utility>
@@ -22,8 +22,8 @@ int main(int argc, char** argv) {
   app.footer(
       "Exit codes: 0 done (serve: stopped by a signal or --exit-after-streams); 1 a database, file or socket error; "
       "2 bad arguments; 3 replay/feed: the stream was not confirmed complete (no worker or store within --timeout, "
-      "or interrupted). Logs and errors go to stderr, one line each; replay, feed, export, summary, track and "
-      "keygen print their results on stdout.");
+      "or interrupted). Logs and errors go to stderr, one line each; replay, feed, frames, export, summary, track "
+      "and keygen print their results on stdout.");
   app.set_config("--config", "", "read options from a TOML/INI file ([subcommand] sections), e.g. endpoints");
   app.set_version_flag("--version", std::string(ARCHES_VERSION));
   app.require_subcommand(1);
@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   cli::ReplayCommand replay;
   cli::ExportCommand exporter;
   cli::FeedCommand feed;
+  cli::FramesCommand frames;
   cli::TrackCommand track;
   cli::KeygenCommand keygen;
   cli::SummaryCommand summary;
@@ -39,7 +40,7 @@ int main(int argc, char** argv) {
       {serve.add(app), [&] { return serve.run(); }},       {replay.add(app), [&] { return replay.run(); }},
       {exporter.add(app), [&] { return exporter.run(); }}, {feed.add(app), [&] { return feed.run(); }},
       {track.add(app), [&] { return track.run(); }},       {keygen.add(app), [&] { return keygen.run(); }},
-      {summary.add(app), [&] { return summary.run(); }}};
+      {summary.add(app), [&] { return summary.run(); }},   {frames.add(app), [&] { return frames.run(); }}};
 
   try {
     app.parse(argc, argv);

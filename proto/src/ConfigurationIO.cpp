@@ -187,6 +187,38 @@ void writeDelimited(std::ostream& out, const google::protobuf::Message& message)
   if (!out) throw std::runtime_error("failed to write a " + message.GetTypeName() + " message");
 }
 
+std::size_t copyCompleteFrames(const std::string& path, std::size_t first, std::ostream* out) {
+  std::ifstream file = openOrThrow(path);
+  google::protobuf::io::IstreamInputStream stream(&file);
+  v1::Configuration message;
+  std::string body;
+  std::size_t count = 0;
+  for (;; ++count) {
+    // One CodedInputStream per frame, as in DelimitedReader: its byte limit never binds, and it
+    // hands the bytes it buffered but did not use back to the stream when it goes.
+    google::protobuf::io::CodedInputStream coded(&stream);
+    std::uint64_t size = 0;
+    if (!coded.ReadVarint64(&size)) break;  // the end, or a length prefix still being written
+    if (size > kMaxMessageBytes)
+      throw DecodeError("'" + path + "': message " + std::to_string(count) + " claims " + std::to_string(size) +
+                        " bytes, more than the limit of " + std::to_string(kMaxMessageBytes));
+    if (!coded.ReadString(&body, static_cast<int>(size))) break;  // a message still being written
+    last_protobuf_message.clear();
+    if (!message.ParseFromString(body))
+      throw DecodeError("'" + path + "': message " + std::to_string(count) + " (" + std::to_string(size) +
+                        " bytes) is complete but not a " + message.GetTypeName() + protobufSays());
+    if (out == nullptr || count < first) continue;
+    {
+      google::protobuf::io::OstreamOutputStream raw(out);
+      google::protobuf::io::CodedOutputStream copy(&raw);
+      copy.WriteVarint64(size);
+      copy.WriteRaw(body.data(), static_cast<int>(body.size()));
+    }
+    if (!*out) throw std::runtime_error("failed to copy message " + std::to_string(count) + " of '" + path + "'");
+  }
+  return count;
+}
+
 std::string toJson(const google::protobuf::Message& message, bool pretty) {
   google::protobuf::util::JsonPrintOptions options;
   options.add_whitespace = pretty;

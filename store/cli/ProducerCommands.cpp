@@ -1,8 +1,10 @@
 // arches-store replay and feed: both produce one stream of configurations for the workers (from
-// the database, from files) and wait for the store to confirm it.
+// the database, from files) and wait for the store to confirm it; and frames, which prepares a
+// file still being written for feed.
 #include <unistd.h>
 
 #include <ctime>
+#include <fstream>
 #include <iostream>
 #include <random>
 
@@ -138,6 +140,30 @@ int FeedCommand::run() {
     spdlog::error("[feed] {}", e.what());
   }
   return reportStream("feed", p.stream_id, producer.finish());
+}
+
+CLI::App* FramesCommand::add(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "frames", "print how many complete configurations a file holds (a last one still being written is left out)");
+  cmd->add_option("-i,--input", input_, "length-delimited Configuration file")->required();
+  cmd->add_option("--from", from_, "with --output: the first configuration copied (0-based)")->capture_default_str();
+  cmd->add_option("-o,--output", output_, "copy the complete configurations from --from on, byte for byte, here");
+  return cmd;
+}
+
+int FramesCommand::run() {
+  std::size_t count = 0;
+  if (output_.empty()) {
+    count = schema::copyCompleteFrames(input_, from_, nullptr);
+  } else {
+    std::ofstream out(output_, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("cannot write '" + output_ + "'");
+    count = schema::copyCompleteFrames(input_, from_, &out);
+    out.close();
+    if (!out) throw std::runtime_error("cannot write '" + output_ + "'");
+  }
+  std::cout << count << std::endl;
+  return kExitOk;
 }
 
 }  // namespace arches::store::cli

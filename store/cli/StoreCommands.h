@@ -73,6 +73,18 @@ class FeedCommand {
   ProducerArgs args_;
 };
 
+// The complete configurations of a file that may still be being written, counted (and from a
+// given one on, copied byte for byte), so that a run in progress can be fed in parts.
+class FramesCommand {
+ public:
+  CLI::App* add(CLI::App& app);
+  int run();
+
+ private:
+  std::string input_, output_;
+  std::size_t from_ = 0;
+};
+
 class ExportCommand {
  public:
   CLI::App* add(CLI::App& app);

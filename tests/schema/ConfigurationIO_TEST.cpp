@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <sstream>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -55,6 +56,31 @@ TEST(ConfigurationIO, JsonRoundTripIsExact) {
   ASSERT_EQ(configs.size(), 1u);
   EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(configs[0], sample(4)));
   std::filesystem::remove(path);
+}
+
+TEST(ConfigurationIO, CompleteFramesOfAFileStillBeingWritten) {
+  const auto path = tempPath("growing.pb");
+  std::string whole;
+  for (int s = 0; s < 4; ++s) whole += delimitedDeterministic(sample(s));
+  const std::size_t three = whole.size() - delimitedDeterministic(sample(3)).size();
+  // Cut inside the last message's body, inside its length prefix, and at a frame boundary.
+  for (const std::size_t cut : {whole.size() - 5, three + 1, three}) {
+    std::ofstream(path, std::ios::binary) << whole.substr(0, cut);
+    EXPECT_EQ(copyCompleteFrames(path, 0, nullptr), 3u) << "cut at " << cut;
+    std::ostringstream tail;
+    EXPECT_EQ(copyCompleteFrames(path, 1, &tail), 3u);
+    EXPECT_EQ(tail.str(),
+              whole.substr(delimitedDeterministic(sample(0)).size(), three - delimitedDeterministic(sample(0)).size()))
+        << "frames 1 and 2, byte for byte";
+  }
+  std::ofstream(path, std::ios::binary) << whole;
+  std::ostringstream none;
+  EXPECT_EQ(copyCompleteFrames(path, 4, &none), 4u);
+  EXPECT_EQ(none.str(), "") << "nothing from frame 4 on";
+  std::ofstream(path, std::ios::binary) << std::string{'\x03', 'a', 'b', 'c'};
+  EXPECT_THROW(copyCompleteFrames(path, 0, nullptr), DecodeError) << "a complete frame that is no Configuration";
+  std::filesystem::remove(path);
+  EXPECT_THROW(copyCompleteFrames(path, 0, nullptr), DecodeError);
 }
 
 TEST(ConfigurationIO, TruncatedBinaryIsAnError) {

@@ -56,6 +56,13 @@ std::string delimitedDeterministic(const google::protobuf::Message& message);
 // Appends delimitedDeterministic(message) to `out`; throws std::runtime_error if the stream fails.
 void writeDelimited(std::ostream& out, const google::protobuf::Message& message);
 
+// The complete Configuration frames of a length-delimited file that may still be being written:
+// counts them up to the first frame that does not complete (a length prefix or message cut off
+// at the end of the file, left out) and, with `out`, copies frames first, first + 1, … of them
+// byte for byte to it. Throws DecodeError if the file cannot be opened, a complete frame is not a
+// Configuration, or a length exceeds kMaxMessageBytes; std::runtime_error if `out` fails.
+std::size_t copyCompleteFrames(const std::string& path, std::size_t first, std::ostream* out);
+
 // The message's bytes with deterministic serialisation (map entries in key order): the same
 // content always gives the same bytes, which the store compares when an item arrives twice.
 std::string serializeDeterministic(const google::protobuf::Message& message);
