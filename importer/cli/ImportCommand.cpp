@@ -149,6 +149,13 @@ int runImport(ImportCommandOptions& o) {
           throw ImportError(o.contacts + ": no contact frame for timestep " + std::to_string(frame->timestep) + " of " +
                             o.input);
       }
+      // Contacts found from rounded positions miss most DEM contacts (they overlap by ≈ 10⁻⁵σ).
+      if (!contact_reader && frame->position_digits > 0 && frame->position_digits <= 8 && frames == 0)
+        spdlog::warn(
+            "{}: positions have at most {} significant digits; contacts closer than the rounding cannot be found. "
+            "Write the dump at full precision (LAMMPS: dump_modify ID format float %.17g), give a contact list "
+            "(--contacts), or raise --contact-tolerance",
+            o.input, frame->position_digits);
       ImportReport report;
       const v1::Configuration c = importFrame(*frame, contacts ? &*contacts : nullptr, options, report);
       schema::writeDelimited(out, c);

@@ -1,6 +1,7 @@
 // Extended XYZ reader: the comment line's key=value pairs decide the columns and the box.
 #include "arches/importer/ExtendedXyz.h"
 
+#include <algorithm>
 #include <cctype>
 #include <map>
 
@@ -137,6 +138,8 @@ std::optional<ParticleFrame> ExtendedXyzReader::next() {
       const auto v = text::toDouble(f[static_cast<std::size_t>(pos_col + k)]);
       if (!v) fail("atom " + std::to_string(atom.id) + ": a coordinate is not a finite number");
       atom.position[k] = *v;
+      frame.position_digits =
+          std::max(frame.position_digits, text::significantDigits(f[static_cast<std::size_t>(pos_col + k)]));
     }
     if (radius_col >= 0) {
       const auto v = text::toDouble(f[static_cast<std::size_t>(radius_col)]);

@@ -144,6 +144,8 @@ std::optional<ParticleFrame> LammpsDumpReader::next() {
         fail("atom " + std::to_string(atom.id) + ": " + names[static_cast<std::size_t>(pos[k])] + " = '" +
              std::string(f[static_cast<std::size_t>(pos[k])]) + "' is not a finite number");
       atom.position[k] = scaled ? frame.box.lo[k] + *v * frame.box.side(k) : *v;
+      frame.position_digits =
+          std::max(frame.position_digits, text::significantDigits(f[static_cast<std::size_t>(pos[k])]));
     }
     if (radius_col >= 0) {
       const auto v = text::toDouble(f[static_cast<std::size_t>(radius_col)]);

@@ -47,4 +47,18 @@ inline std::optional<std::int64_t> toInteger(std::string_view token) {
   return std::nullopt;
 }
 
+// Significant digits of a number as written: the mantissa's digits without leading zeros.
+inline int significantDigits(std::string_view token) {
+  int digits = 0;
+  bool leading = true;
+  for (char c : token) {
+    if (c == 'e' || c == 'E') break;
+    if (c < '0' || c > '9') continue;
+    if (leading && c == '0') continue;
+    leading = false;
+    ++digits;
+  }
+  return digits;
+}
+
 }  // namespace arches::importer::text

@@ -85,6 +85,11 @@ TEST(LammpsDump, MalformedInputIsNamedWithItsLine) {
   EXPECT_THAT(errorOf("ITEM: TIMESTEP\n1\nITEM: ATOMS id x y z\n"), HasSubstr("before the frame's"));
 }
 
+TEST(LammpsDump, CountsThePrecisionOfThePositions) {
+  EXPECT_EQ(readDump(kHeader + "ITEM: ATOMS id x y z\n1 0.5 1.25 12.3457\n2 1 1 1e-05\n")->position_digits, 6);
+  EXPECT_EQ(readDump(kHeader + "ITEM: ATOMS id x y z\n1 0.5 1.25 12.345678901234567\n2 1 1 1\n")->position_digits, 17);
+}
+
 TEST(LammpsLocalDump, ReadsPairsByNamedColumns) {
   std::istringstream in(
       "ITEM: TIMESTEP\n500\nITEM: NUMBER OF ENTRIES\n2\nITEM: BOX BOUNDS pp pp ff\n0 1\n0 1\n0 1\n"

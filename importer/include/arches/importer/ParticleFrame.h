@@ -38,6 +38,9 @@ struct ParticleFrame {
   std::int64_t timestep = 0;  // the source's timestep (0 where the format has none)
   BoxBounds box;
   std::vector<Atom> atoms;
+  // The most significant digits any position was written with (0 when the reader cannot tell):
+  // LAMMPS's default %g writes 6, too few to find contacts that overlap by 10⁻⁵σ.
+  int position_digits = 0;
 };
 
 // Interacting pairs of one frame by the source's atom ids, e.g. a LAMMPS `compute pair/local`
