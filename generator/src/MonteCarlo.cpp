@@ -9,22 +9,6 @@
 
 namespace arches::generator {
 
-namespace {
-
-// A coordinate at most a step outside [0, L), wrapped with the result of Packing's general wrap
-// (floor of a division per coordinate) in one conditional shift.
-inline double wrapNear(double x, double l) {
-  if (x < 0) {
-    x += l;
-    if (x >= l) x = 0;  // −tiny + l rounds to l
-  } else if (x >= l) {
-    x -= l;
-  }
-  return x;
-}
-
-}  // namespace
-
 bool metropolisAccepts(double u, double x) {
   // Taylor bounds 1 − x + x²/2 − x³/6 <= exp(−x) <= 1 − x + x²/2 (x >= 0) decide whenever u is
   // clear of them by far more than the rounding of either side, so the answer is the one
@@ -203,8 +187,8 @@ SweepCount MonteCarlo::runSweep(Random& shared_random, double step, double tempe
     }
     if (!allowed) continue;
     if (lists ? overlapsNeighbour(self_mobile, p, cut2) : overlaps(self, p)) continue;
-    p.x() = wrapNear(p.x(), lx);
-    p.y() = wrapNear(p.y(), ly);
+    p.x() = PeriodicBox::wrapCoordinateNear(p.x(), lx);
+    p.y() = PeriodicBox::wrapCoordinateNear(p.y(), ly);
     packing_.setWrappedPosition(self, p);
     ++count.accepted;
     if (!lists) {

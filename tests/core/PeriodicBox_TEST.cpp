@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "arches/core/PeriodicBox.h"
+#include "arches/core/Random.h"
 
 using namespace arches;
 
@@ -72,5 +73,19 @@ TEST(PeriodicBox, TwoLaneSeparationEqualsTheMinimumImage) {
       const Vec3 d = box.minimumImage(q - p);
       return (d.x() * d.x() + d.y() * d.y()) + d.z() * d.z();
     }());
+  }
+}
+
+TEST(PeriodicBox, WrapNearEqualsTheGeneralWrapWithinOneSide) {
+  const double l = 6.0;
+  const double edges[] = {
+      0.0,        -0.0,          -1e-17, -1e-300, l,  std::nextafter(l, 0.0), std::nextafter(l, 2 * l),
+      -l + 1e-12, 2 * l - 1e-12, 3.0,    -3.0,    9.0};
+  for (double x : edges)
+    EXPECT_EQ(PeriodicBox::wrapCoordinateNear(x, l), PeriodicBox::wrapCoordinate(x, l)) << "x = " << x;
+  Random random(5);
+  for (int k = 0; k < 100000; ++k) {
+    const double x = (3 * random.uniform() - 1) * l;
+    ASSERT_EQ(PeriodicBox::wrapCoordinateNear(x, l), PeriodicBox::wrapCoordinate(x, l)) << "x = " << x;
   }
 }

@@ -54,6 +54,17 @@ struct PeriodicBox {
     if (d > -3 * half && d < 3 * half) return oneBoxImage(d, l, half);
     return d - l * std::nearbyint(d / l);
   }
+  // wrapCoordinate for an x at most one side outside [0, l) (a trial move from a wrapped centre),
+  // with one conditional shift instead of the division; the result is the same.
+  static double wrapCoordinateNear(double x, double l) {
+    if (x < 0) {
+      x += l;
+      if (x >= l) x = 0;  // −tiny + l rounds to l
+    } else if (x >= l) {
+      x -= l;
+    }
+    return x;
+  }
   static double wrapCoordinate(double x, double l) {
     double w = x - l * std::floor(x / l);
     // floor() can leave w == l after rounding for x just below a multiple of l.
