@@ -15,7 +15,7 @@ constexpr std::string_view kItem = "ITEM:";
 bool startsWith(std::string_view s, std::string_view prefix) { return s.substr(0, prefix.size()) == prefix; }
 
 // "pp" → periodic; f, s, m (and mixed pairs such as fm) → not periodic.
-bool periodicFlag(std::string_view flag) { return flag == "pp"; }
+bool periodicFlag(const std::string& flag) { return flag == "pp"; }
 
 }  // namespace
 
@@ -69,7 +69,8 @@ std::optional<ParticleFrame> LammpsDumpReader::next() {
       have_count = true;
     } else if (words.size() >= 2 && words[0] == "BOX" && words[1] == "BOUNDS") {
       // Orthogonal boxes carry three boundary flags; triclinic ones add "xy xz yz" first.
-      std::vector<std::string_view> flags(words.begin() + 2, words.end());
+      // Copied: the views into `line` do not survive reading the bounds lines into it.
+      const std::vector<std::string> flags(words.begin() + 2, words.end());
       if (!flags.empty() && flags[0] == "xy") fail("triclinic boxes are not supported (BOX BOUNDS xy xz yz)");
       if (flags.size() != 3) fail("BOX BOUNDS needs three boundary flags (e.g. pp pp fm)");
       for (int k = 0; k < 3; ++k) {

@@ -90,6 +90,24 @@ TEST(LammpsDump, CountsThePrecisionOfThePositions) {
   EXPECT_EQ(readDump(kHeader + "ITEM: ATOMS id x y z\n1 0.5 1.25 12.345678901234567\n2 1 1 1\n")->position_digits, 17);
 }
 
+TEST(LammpsDump, BoundaryFlagsSurviveLongBoundsLines) {
+  // LAMMPS writes the bounds as %.16e; the flags must not be read from the overwritten header line.
+  const auto f = readDump(
+      "ITEM: TIMESTEP\n1\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS pp pp fm\n"
+      "0.0000000000000000e+00 6.0000000000000000e+00\n0.0000000000000000e+00 6.0000000000000000e+00\n"
+      "0.0000000000000000e+00 1.1009999999999999e+02\nITEM: ATOMS id x y z\n1 1 1 1\n");
+  ASSERT_TRUE(f);
+  EXPECT_TRUE(f->box.periodic[0]);
+  EXPECT_TRUE(f->box.periodic[1]);
+  EXPECT_FALSE(f->box.periodic[2]);
+  const auto g = readDump(
+      "ITEM: TIMESTEP\n1\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS ff pp ff\n"
+      "0.0000000000000000e+00 6.0000000000000000e+00\n0.0000000000000000e+00 6.0000000000000000e+00\n"
+      "0.0000000000000000e+00 1.1009999999999999e+02\nITEM: ATOMS id x y z\n1 1 1 1\n");
+  EXPECT_FALSE(g->box.periodic[0]);
+  EXPECT_TRUE(g->box.periodic[1]);
+}
+
 TEST(LammpsLocalDump, ReadsPairsByNamedColumns) {
   std::istringstream in(
       "ITEM: TIMESTEP\n500\nITEM: NUMBER OF ENTRIES\n2\nITEM: BOX BOUNDS pp pp ff\n0 1\n0 1\n0 1\n"
