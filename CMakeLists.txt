@@ -40,7 +40,7 @@ add_subdirectory(generator)
 add_subdirectory(store)
 add_subdirectory(importer)
 
-# The three executables are what the Docker image and `cmake --install` ship.
+# The executables are what the Docker image and `cmake --install` ship.
 include(GNUInstallDirs)
 install(TARGETS arches-generator arches-analyzer arches-store arches-import RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ${CMAKE_BINARY_DIR}/python/ DESTINATION ${CMAKE_INSTALL_DATADIR}/arches/python)
