@@ -24,6 +24,10 @@ find_package(SQLite3 REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(spdlog CONFIG REQUIRED)
 find_package(Threads REQUIRED)
+# The Python module (pymodule/) is optional: without pybind11 everything else still builds.
+set(ARCHES_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with matplotlib and numpy (Debian packages)")
+set(PYTHON_EXECUTABLE ${ARCHES_PYTHON})
+find_package(pybind11 CONFIG QUIET)
 
 # Warnings for our own targets only.
 add_library(arches_warnings INTERFACE)
@@ -39,6 +43,7 @@ add_subdirectory(analyzer)
 add_subdirectory(generator)
 add_subdirectory(store)
 add_subdirectory(importer)
+add_subdirectory(pymodule)
 
 # The three executables are what the Docker image and `cmake --install` ship.
 include(GNUInstallDirs)

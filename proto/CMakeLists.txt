@@ -27,8 +27,8 @@ foreach(proto ${ARCHES_PROTOS})
   list(APPEND ARCHES_PROTO_SRCS ${cc})
   list(APPEND ARCHES_PROTO_PY ${py})
 endforeach()
-# Python bindings as a package: build/python/arches/v1/*_pb2.py
-file(WRITE ${ARCHES_PYTHON_OUT}/arches/__init__.py "")
+# Python bindings as a package: build/python/arches/v1/*_pb2.py. The package's own
+# arches/__init__.py is the Python module's (pymodule/CMakeLists.txt).
 file(WRITE ${ARCHES_PYTHON_OUT}/arches/v1/__init__.py "")
 
 add_library(arches_proto STATIC ${ARCHES_PROTO_SRCS})

@@ -13,9 +13,12 @@ build_packages=(
   libzmq3-dev cppzmq-dev libsqlite3-dev
   libcli11-dev libspdlog-dev libfmt-dev
 )
+# pybind11-dev and python3-dev build the optional Python module (pymodule/); CMake skips it without
+# them, so the image's --build-only build goes without.
 test_packages=(
   sqlite3 libgtest-dev libgmock-dev libbenchmark-dev clang-format
   python3 python3-protobuf python3-numpy python3-matplotlib python3-zmq
+  pybind11-dev python3-dev
 )
 case "${1:-}" in
   "") packages=("${build_packages[@]}" "${test_packages[@]}") ;;

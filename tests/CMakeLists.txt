@@ -6,6 +6,6 @@ function(arches_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "ARCHES_TEST_DATA=${PROJECT_SOURCE_DIR}/examples")
 endfunction()
 
-foreach(suite core schema analyzer generator transport store importer pipeline figures)
+foreach(suite core schema analyzer generator transport store importer pipeline figures python)
   add_subdirectory(${suite})
 endforeach()

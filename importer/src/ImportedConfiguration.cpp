@@ -65,6 +65,8 @@ v1::Configuration importFrame(const ParticleFrame& frame, const ContactFrame* co
   std::unordered_map<std::int64_t, std::int32_t> message_id;
   message_id.reserve(atoms.size());
   for (std::int32_t i = 0; i < n_total; ++i) message_id[atoms[static_cast<std::size_t>(i)]->id] = i;
+  report.source_ids.reserve(atoms.size());
+  for (const Atom* a : atoms) report.source_ids.push_back(a->id);
 
   std::vector<Vec3> centres(atoms.size());
   std::vector<double> radius(atoms.size());

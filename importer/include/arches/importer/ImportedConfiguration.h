@@ -7,6 +7,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "arches/importer/ParticleFrame.h"
 #include "arches/importer/SupportInference.h"
@@ -35,6 +36,9 @@ struct ImportReport {
   std::size_t listed_not_touching = 0;  // contact-dump pairs farther apart than touching
   double max_overlap = 0;               // largest (rᵢ + rⱼ − d)/(rᵢ + rⱼ) found
   SupportCounts supports;
+  // The source's atom id of every sphere in the message's order (mobile, then base): maps the
+  // analysis's per-sphere results back to the source's atoms.
+  std::vector<std::int64_t> source_ids;
 };
 
 // Throws ImportError naming what is wrong: no mobile sphere, a missing radius, a periodic z, a
