@@ -162,59 +162,78 @@ py::dict configurationDict(const v1::Configuration& c) {
   return d;
 }
 
+// One numpy column per descriptor, written in a single pass over the bridges straight into the
+// arrays' buffers (a sequential deposit has one bridge per sphere, so this loop is as long as N).
 py::dict bridgeColumns(const v1::Analysis& a) {
-  const auto nb = static_cast<std::size_t>(a.bridges_size());
-  std::vector<std::int64_t> label(nb), size(nb), n_base(nb), mutual(nb), method(nb);
-  std::vector<std::uint8_t> string_like(nb), wraps(nb), axis_defined(nb), unstabilised(nb);
-  std::vector<double> com(3 * nb), axis(3 * nb), theta(nb), inertia(nb), sharpness(nb), inertia_sum(nb),
-      sharpness_sum(nb);
-  std::vector<std::int32_t> members, base;
-  std::vector<std::int64_t> member_offsets(nb + 1, 0), base_offsets(nb + 1, 0);
-  members.reserve(a.n_mobile());
-  for (std::size_t l = 0; l < nb; ++l) {
+  const auto nb = static_cast<py::ssize_t>(a.bridges_size());
+  py::ssize_t n_members = 0, n_base_ids = 0;
+  for (const v1::Bridge& b : a.bridges()) n_members += b.members_size(), n_base_ids += b.base_size();
+  const auto column = [&](auto tag, py::ssize_t rows, py::ssize_t cols = 0) {
+    using T = decltype(tag);
+    return cols ? py::array_t<T>({rows, cols}) : py::array_t<T>(rows);
+  };
+  auto label = column(std::int64_t{}, nb), size = column(std::int64_t{}, nb), n_base = column(std::int64_t{}, nb),
+       mutual = column(std::int64_t{}, nb), method = column(std::int64_t{}, nb);
+  auto string_like = column(bool{}, nb), wraps = column(bool{}, nb), axis_defined = column(bool{}, nb),
+       unstabilised = column(bool{}, nb);
+  auto com = column(double{}, nb, 3), axis = column(double{}, nb, 3), theta = column(double{}, nb),
+       inertia = column(double{}, nb), sharpness = column(double{}, nb), inertia_sum = column(double{}, nb),
+       sharpness_sum = column(double{}, nb);
+  auto members = column(std::int32_t{}, n_members), base = column(std::int32_t{}, n_base_ids);
+  auto member_offsets = column(std::int64_t{}, nb + 1), base_offsets = column(std::int64_t{}, nb + 1);
+  std::int64_t *lab = label.mutable_data(), *siz = size.mutable_data(), *nba = n_base.mutable_data(),
+               *mut = mutual.mutable_data(), *met = method.mutable_data(), *mo = member_offsets.mutable_data(),
+               *bo = base_offsets.mutable_data();
+  bool *str = string_like.mutable_data(), *wra = wraps.mutable_data(), *def = axis_defined.mutable_data(),
+       *uns = unstabilised.mutable_data();
+  double *cm = com.mutable_data(), *ax = axis.mutable_data(), *th = theta.mutable_data(), *in = inertia.mutable_data(),
+         *sh = sharpness.mutable_data(), *ins = inertia_sum.mutable_data(), *shs = sharpness_sum.mutable_data();
+  std::int32_t *mem = members.mutable_data(), *bas = base.mutable_data();
+  mo[0] = bo[0] = 0;
+  for (py::ssize_t l = 0; l < nb; ++l) {
     const v1::Bridge& b = a.bridges(static_cast<int>(l));
-    label[l] = b.label();
-    size[l] = b.size();
-    n_base[l] = b.n_base();
-    mutual[l] = b.mutual_pairs();
-    method[l] = b.axis_method();
-    string_like[l] = b.string_like();
-    wraps[l] = b.wraps();
-    axis_defined[l] = b.axis_defined();
-    unstabilised[l] = b.unstabilised();
-    com[3 * l] = b.com_x(), com[3 * l + 1] = b.com_y(), com[3 * l + 2] = b.com_z();
-    axis[3 * l] = b.axis_x(), axis[3 * l + 1] = b.axis_y(), axis[3 * l + 2] = b.axis_z();
-    theta[l] = b.theta();
-    inertia[l] = b.inertia();
-    sharpness[l] = b.sharpness();
-    inertia_sum[l] = b.inertia_sum();
-    sharpness_sum[l] = b.sharpness_sum();
-    members.insert(members.end(), b.members().begin(), b.members().end());
-    base.insert(base.end(), b.base().begin(), b.base().end());
-    member_offsets[l + 1] = static_cast<std::int64_t>(members.size());
-    base_offsets[l + 1] = static_cast<std::int64_t>(base.size());
+    lab[l] = b.label();
+    siz[l] = b.size();
+    nba[l] = b.n_base();
+    mut[l] = b.mutual_pairs();
+    met[l] = b.axis_method();
+    str[l] = b.string_like();
+    wra[l] = b.wraps();
+    def[l] = b.axis_defined();
+    uns[l] = b.unstabilised();
+    cm[3 * l] = b.com_x(), cm[3 * l + 1] = b.com_y(), cm[3 * l + 2] = b.com_z();
+    ax[3 * l] = b.axis_x(), ax[3 * l + 1] = b.axis_y(), ax[3 * l + 2] = b.axis_z();
+    th[l] = b.theta();
+    in[l] = b.inertia();
+    sh[l] = b.sharpness();
+    ins[l] = b.inertia_sum();
+    shs[l] = b.sharpness_sum();
+    mem = std::copy(b.members().begin(), b.members().end(), mem);
+    bas = std::copy(b.base().begin(), b.base().end(), bas);
+    mo[l + 1] = mo[l] + b.members_size();
+    bo[l + 1] = bo[l] + b.base_size();
   }
   py::dict d;
-  d["label"] = array<std::int64_t>(label.data(), nb);
-  d["size"] = array<std::int64_t>(size.data(), nb);
-  d["n_base"] = array<std::int64_t>(n_base.data(), nb);
-  d["mutual_pairs"] = array<std::int64_t>(mutual.data(), nb);
-  d["string_like"] = array<bool>(string_like.data(), nb);
-  d["wraps"] = array<bool>(wraps.data(), nb);
-  d["axis_defined"] = array<bool>(axis_defined.data(), nb);
-  d["unstabilised"] = array<bool>(unstabilised.data(), nb);
-  d["axis_method"] = array<std::int64_t>(method.data(), nb);
-  d["com"] = array<double>(com.data(), 3 * nb, 3);
-  d["axis"] = array<double>(axis.data(), 3 * nb, 3);
-  d["theta"] = array<double>(theta.data(), nb);
-  d["inertia"] = array<double>(inertia.data(), nb);
-  d["sharpness"] = array<double>(sharpness.data(), nb);
-  d["inertia_sum"] = array<double>(inertia_sum.data(), nb);
-  d["sharpness_sum"] = array<double>(sharpness_sum.data(), nb);
-  d["members"] = array<std::int32_t>(members.data(), members.size());
-  d["member_offsets"] = array<std::int64_t>(member_offsets.data(), nb + 1);
-  d["base"] = array<std::int32_t>(base.data(), base.size());
-  d["base_offsets"] = array<std::int64_t>(base_offsets.data(), nb + 1);
+  d["label"] = label;
+  d["size"] = size;
+  d["n_base"] = n_base;
+  d["mutual_pairs"] = mutual;
+  d["string_like"] = string_like;
+  d["wraps"] = wraps;
+  d["axis_defined"] = axis_defined;
+  d["unstabilised"] = unstabilised;
+  d["axis_method"] = method;
+  d["com"] = com;
+  d["axis"] = axis;
+  d["theta"] = theta;
+  d["inertia"] = inertia;
+  d["sharpness"] = sharpness;
+  d["inertia_sum"] = inertia_sum;
+  d["sharpness_sum"] = sharpness_sum;
+  d["members"] = members;
+  d["member_offsets"] = member_offsets;
+  d["base"] = base;
+  d["base_offsets"] = base_offsets;
   return d;
 }
 
@@ -367,9 +386,18 @@ importer::ContactFrame contactsFromArray(const py::handle& obj, const std::strin
 
 // ---- the entry points -----------------------------------------------------------------------
 
-analyzer::Analyzer& threadAnalyzer() {
-  thread_local analyzer::Analyzer analyzer;  // reuses its scratch buffers between calls
-  return analyzer;
+// Per thread, reused between calls as arches-analyzer reuses them between configurations: the
+// analyzer's scratch buffers, the message's arrays and the analysis's sub-messages (one per
+// bridge) are allocated once, not at every call.
+struct Workspace {
+  analyzer::Analyzer analyzer;
+  v1::Configuration config;
+  v1::Analysis analysis;
+};
+
+Workspace& threadWorkspace() {
+  thread_local Workspace workspace;
+  return workspace;
 }
 
 py::dict analyzeArrays(const py::object& positions_obj, double lx, double ly, bool periodic_x, bool periodic_y,
@@ -403,9 +431,11 @@ py::dict analyzeArrays(const py::object& positions_obj, double lx, double ly, bo
     requireFinite(*base_diameters, "base_diameters", 0);
   }
 
-  v1::Configuration config;
+  Workspace& w = threadWorkspace();
+  v1::Configuration& config = w.config;
+  v1::Analysis& analysis = w.analysis;
+  config.Clear();
   py::object inference = py::none();
-  v1::Analysis analysis;
   if (!supports_obj.is_none()) {
     // Supports given: the message as it stands; the analyzer validates it.
     const I32 supports = table<I32>(supports_obj, 3, "supports");
@@ -431,7 +461,7 @@ py::dict analyzeArrays(const py::object& positions_obj, double lx, double ly, bo
     if (base_diameters)
       config.mutable_base_diameters()->Add(base_diameters->data(), base_diameters->data() + base_diameters->size());
     py::gil_scoped_release release;
-    threadAnalyzer().analyze(config, request, analysis);
+    w.analyzer.analyze(config, request, analysis);
   } else {
     // No supports: the arrays become a frame with ids 0..N+B-1 in the message's order, and the
     // importer finds the contacts (or takes the given ones) and infers the supports.
@@ -474,7 +504,7 @@ py::dict analyzeArrays(const py::object& positions_obj, double lx, double ly, bo
     {
       py::gil_scoped_release release;
       config = importer::importFrame(frame, contacts ? &*contacts : nullptr, options, report);
-      threadAnalyzer().analyze(config, request, analysis);
+      w.analyzer.analyze(config, request, analysis);
     }
     inference = reportDict(report);
   }
