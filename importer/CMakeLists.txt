@@ -1,6 +1,7 @@
 # Importers of other codes' packings (LAMMPS / LIGGGHTS dumps, extended XYZ): a socket-free
 # library (arches_importer) and the arches-import executable.
 add_library(arches_importer STATIC
+  src/TextLines.cpp
   src/LammpsDump.cpp
   src/ExtendedXyz.cpp
   src/SupportInference.cpp

@@ -597,6 +597,17 @@ v1::Configuration parse(const py::bytes& raw) {
   return config;
 }
 
+// A reader class as a Python iterator: each __next__ is one frame converted by `convert`.
+template <class Frames, class Convert>
+void addIteration(py::class_<Frames>& cls, Convert convert) {
+  cls.def("__iter__", [](Frames& f) -> Frames& { return f; });
+  cls.def("__next__", [convert](Frames& f) {
+    auto frame = f.next();
+    if (!frame) throw py::stop_iteration();
+    return convert(*frame);
+  });
+}
+
 }  // namespace
 
 }  // namespace arches::pymodule
@@ -644,31 +655,16 @@ PYBIND11_MODULE(_arches, m) {
       },
       py::arg("path"), "Every configuration of a length-delimited .pb or JSON file, as arrays");
 
-  py::class_<DumpFrames>(m, "LammpsDumpFrames")
-      .def(py::init<const std::string&, std::string>(), py::arg("path"), py::arg("radius_column") = "")
-      .def("__iter__", [](DumpFrames& f) -> DumpFrames& { return f; })
-      .def("__next__", [](DumpFrames& f) {
-        auto frame = f.next();
-        if (!frame) throw py::stop_iteration();
-        return frameDict(*frame);
-      });
-  py::class_<XyzFrames>(m, "XyzFrames")
-      .def(py::init<const std::string&>(), py::arg("path"))
-      .def("__iter__", [](XyzFrames& f) -> XyzFrames& { return f; })
-      .def("__next__", [](XyzFrames& f) {
-        auto frame = f.next();
-        if (!frame) throw py::stop_iteration();
-        return frameDict(*frame);
-      });
-  py::class_<ContactFrames>(m, "LammpsContactFrames")
-      .def(py::init<const std::string&, std::string, std::string>(), py::arg("path"), py::arg("first") = "",
-           py::arg("second") = "")
-      .def("__iter__", [](ContactFrames& f) -> ContactFrames& { return f; })
-      .def("__next__", [](ContactFrames& f) {
-        auto frame = f.next();
-        if (!frame) throw py::stop_iteration();
-        return contactFrameDict(*frame);
-      });
+  py::class_<DumpFrames> dump_frames(m, "LammpsDumpFrames");
+  dump_frames.def(py::init<const std::string&, std::string>(), py::arg("path"), py::arg("radius_column") = "");
+  addIteration(dump_frames, [](const importer::ParticleFrame& f) { return frameDict(f); });
+  py::class_<XyzFrames> xyz_frames(m, "XyzFrames");
+  xyz_frames.def(py::init<const std::string&>(), py::arg("path"));
+  addIteration(xyz_frames, [](const importer::ParticleFrame& f) { return frameDict(f); });
+  py::class_<ContactFrames> contact_frames(m, "LammpsContactFrames");
+  contact_frames.def(py::init<const std::string&, std::string, std::string>(), py::arg("path"), py::arg("first") = "",
+                     py::arg("second") = "");
+  addIteration(contact_frames, [](const importer::ContactFrame& f) { return contactFrameDict(f); });
   m.attr("schema_version") = kSchemaVersion;
   m.attr("version") = schema::versionString();
 }

@@ -42,27 +42,21 @@ std::map<std::string, std::string> keyValues(const std::string& line) {
 
 }  // namespace
 
-ExtendedXyzReader::ExtendedXyzReader(std::istream& in, std::string source) : in_(in), source_(std::move(source)) {}
+ExtendedXyzReader::ExtendedXyzReader(std::istream& in, std::string source) : lines_(in, std::move(source)) {}
 
-void ExtendedXyzReader::fail(const std::string& what) const {
-  throw ImportError(source_ + ":" + std::to_string(line_) + ": " + what);
-}
+void ExtendedXyzReader::fail(const std::string& what) const { lines_.fail(what); }
 
 std::optional<ParticleFrame> ExtendedXyzReader::next() {
   std::string line;
-  do {
-    if (!std::getline(in_, line)) return std::nullopt;
-    ++line_;
-  } while (text::split(line).empty());
+  if (!lines_.nextNonBlank(line)) return std::nullopt;
   const auto count_fields = text::split(line);
-  const auto count = count_fields.size() == 1 ? text::toInteger(count_fields[0]) : std::nullopt;
+  const auto count = count_fields.size() == 1 ? text::parseInteger(count_fields[0]) : std::nullopt;
   if (!count || *count < 0) fail("expected the number of atoms, found '" + line.substr(0, 60) + "'");
-  if (!std::getline(in_, line)) fail("the file ends before the comment line");
-  ++line_;
+  if (!lines_.next(line)) fail("the file ends before the comment line");
   const auto kv = keyValues(line);
 
   ParticleFrame frame;
-  frame.source = source_;
+  frame.source = lines_.source();
   frame.index = frames_;
   const auto lattice = kv.find("lattice");
   if (lattice == kv.end()) fail("the comment line has no Lattice=\"...\" (the box is needed)");
@@ -70,7 +64,7 @@ std::optional<ParticleFrame> ExtendedXyzReader::next() {
   if (cell.size() != 9) fail("Lattice has " + std::to_string(cell.size()) + " numbers, 9 expected");
   double m[9];
   for (int k = 0; k < 9; ++k) {
-    const auto v = text::toDouble(cell[static_cast<std::size_t>(k)]);
+    const auto v = text::parseNumber(cell[static_cast<std::size_t>(k)]);
     if (!v) fail("Lattice value '" + std::string(cell[static_cast<std::size_t>(k)]) + "' is not a finite number");
     m[k] = *v;
   }
@@ -81,7 +75,7 @@ std::optional<ParticleFrame> ExtendedXyzReader::next() {
     const auto f = text::split(o->second);
     if (f.size() != 3) fail("Origin needs three numbers");
     for (int k = 0; k < 3; ++k) {
-      const auto v = text::toDouble(f[static_cast<std::size_t>(k)]);
+      const auto v = text::parseNumber(f[static_cast<std::size_t>(k)]);
       if (!v) fail("Origin value is not a finite number");
       origin[k] = *v;
     }
@@ -113,7 +107,7 @@ std::optional<ParticleFrame> ExtendedXyzReader::next() {
   if (parts.size() % 3 != 0) fail("Properties is not a list of name:type:count triples");
   int pos_col = -1, type_col = -1, radius_col = -1, columns = 0;
   for (std::size_t k = 0; k < parts.size(); k += 3) {
-    const auto n = text::toInteger(parts[k + 2]);
+    const auto n = text::parseInteger(parts[k + 2]);
     if (!n || *n < 1) fail("Properties count '" + parts[k + 2] + "' is not a positive integer");
     const std::string& name = parts[k];
     if (name == "pos" && *n == 3) pos_col = columns;
@@ -125,9 +119,8 @@ std::optional<ParticleFrame> ExtendedXyzReader::next() {
 
   frame.atoms.reserve(static_cast<std::size_t>(*count));
   for (std::int64_t a = 0; a < *count; ++a) {
-    if (!std::getline(in_, line))
+    if (!lines_.next(line))
       fail("the file ends after " + std::to_string(a) + " of " + std::to_string(*count) + " atoms (truncated)");
-    ++line_;
     const auto f = text::split(line);
     if (static_cast<int>(f.size()) != columns)
       fail("atom line has " + std::to_string(f.size()) + " values for " + std::to_string(columns) + " columns");
@@ -135,14 +128,14 @@ std::optional<ParticleFrame> ExtendedXyzReader::next() {
     atom.id = a + 1;
     atom.type = type_col >= 0 ? std::string(f[static_cast<std::size_t>(type_col)]) : "1";
     for (int k = 0; k < 3; ++k) {
-      const auto v = text::toDouble(f[static_cast<std::size_t>(pos_col + k)]);
+      const auto v = text::parseNumber(f[static_cast<std::size_t>(pos_col + k)]);
       if (!v) fail("atom " + std::to_string(atom.id) + ": a coordinate is not a finite number");
       atom.position[k] = *v;
       frame.position_digits =
           std::max(frame.position_digits, text::significantDigits(f[static_cast<std::size_t>(pos_col + k)]));
     }
     if (radius_col >= 0) {
-      const auto v = text::toDouble(f[static_cast<std::size_t>(radius_col)]);
+      const auto v = text::parseNumber(f[static_cast<std::size_t>(radius_col)]);
       if (!v || !(*v > 0)) fail("atom " + std::to_string(atom.id) + ": radius is not a positive finite number");
       atom.radius = *v;
     }

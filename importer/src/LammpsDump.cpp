@@ -17,56 +17,52 @@ bool startsWith(std::string_view s, std::string_view prefix) { return s.substr(0
 // "pp" → periodic; f, s, m (and mixed pairs such as fm) → not periodic.
 bool periodicFlag(const std::string& flag) { return flag == "pp"; }
 
-}  // namespace
-
-LammpsDumpReader::LammpsDumpReader(std::istream& in, std::string source, std::string radius_column)
-    : in_(in), source_(std::move(source)), radius_column_(std::move(radius_column)) {}
-
-bool LammpsDumpReader::getLine(std::string& line) {
-  if (!std::getline(in_, line)) return false;
-  ++line_;
+// The items both dump kinds share: TIMESTEP, NUMBER OF <counted>, and TIME and UNITS (skipped).
+// Returns false for any other item, leaving it to the caller.
+struct FrameHeader {
+  std::int64_t timestep = 0, count = 0;
+  bool have_timestep = false, have_count = false;
+};
+bool readSharedItem(TextLines& lines, const std::vector<std::string_view>& words, std::string& line,
+                    const char* counted, FrameHeader& header) {
+  if (words[0] == "TIMESTEP") {
+    header.timestep = lines.requireInteger(line, "the timestep", false);
+    header.have_timestep = true;
+  } else if (words[0] == "TIME" || words[0] == "UNITS") {
+    lines.require(line, "its value");
+  } else if (words.size() >= 3 && words[0] == "NUMBER" && words[1] == "OF" && words[2] == counted) {
+    header.count = lines.requireInteger(line, std::string("the number of ") + counted, true);
+    header.have_count = true;
+  } else {
+    return false;
+  }
   return true;
 }
 
-void LammpsDumpReader::fail(const std::string& what) const {
-  throw ImportError(source_ + ":" + std::to_string(line_) + ": " + what);
-}
+}  // namespace
+
+LammpsDumpReader::LammpsDumpReader(std::istream& in, std::string source, std::string radius_column)
+    : lines_(in, std::move(source)), radius_column_(std::move(radius_column)) {}
+
+void LammpsDumpReader::fail(const std::string& what) const { lines_.fail(what); }
 
 std::optional<ParticleFrame> LammpsDumpReader::next() {
   std::string line;
-  // Skip blank lines between frames; the end of the file here is the clean end.
-  do {
-    if (!getLine(line)) return std::nullopt;
-  } while (text::split(line).empty());
+  // Blank lines between frames are skipped; the end of the file here is the clean end.
+  if (!lines_.nextNonBlank(line)) return std::nullopt;
   ParticleFrame frame;
-  frame.source = source_;
+  frame.source = lines_.source();
   frame.index = frames_;
-  bool have_timestep = false, have_count = false, have_box = false;
-  std::int64_t count = 0;
-  const auto need = [&](const char* what) {
-    if (!getLine(line)) fail(std::string("the file ends inside a frame (") + what + " expected)");
-  };
+  FrameHeader header;
+  bool have_box = false;
+  const auto need = [&](const char* what) { lines_.require(line, what); };
   while (true) {
     if (!startsWith(line, kItem)) fail("expected an ITEM: line, found '" + line.substr(0, 60) + "'");
     const std::string_view item = std::string_view(line).substr(kItem.size());
     const auto words = text::split(item);
     if (words.empty()) fail("empty ITEM: line");
-    if (words[0] == "TIMESTEP") {
-      need("the timestep");
-      const auto f = text::split(line);
-      const auto v = f.size() == 1 ? text::toInteger(f[0]) : std::nullopt;
-      if (!v) fail("timestep '" + line + "' is not an integer");
-      frame.timestep = *v;
-      have_timestep = true;
-    } else if (words[0] == "TIME" || words[0] == "UNITS") {
-      need("its value");
-    } else if (words.size() >= 3 && words[0] == "NUMBER" && words[1] == "OF" && words[2] == "ATOMS") {
-      need("the number of atoms");
-      const auto f = text::split(line);
-      const auto v = f.size() == 1 ? text::toInteger(f[0]) : std::nullopt;
-      if (!v || *v < 0) fail("number of atoms '" + line + "' is not a non-negative integer");
-      count = *v;
-      have_count = true;
+    if (readSharedItem(lines_, words, line, "ATOMS", header)) {
+      // TIMESTEP, NUMBER OF ATOMS, TIME, UNITS
     } else if (words.size() >= 2 && words[0] == "BOX" && words[1] == "BOUNDS") {
       // Orthogonal boxes carry three boundary flags; triclinic ones add "xy xz yz" first.
       // Copied: the views into `line` do not survive reading the bounds lines into it.
@@ -77,15 +73,15 @@ std::optional<ParticleFrame> LammpsDumpReader::next() {
         frame.box.periodic[k] = periodicFlag(flags[static_cast<std::size_t>(k)]);
         need("a box bounds line");
         const auto f = text::split(line);
-        const auto lo = f.size() >= 2 ? text::toDouble(f[0]) : std::nullopt;
-        const auto hi = f.size() >= 2 ? text::toDouble(f[1]) : std::nullopt;
+        const auto lo = f.size() >= 2 ? text::parseNumber(f[0]) : std::nullopt;
+        const auto hi = f.size() >= 2 ? text::parseNumber(f[1]) : std::nullopt;
         if (!lo || !hi || !(*hi > *lo)) fail("box bounds '" + line + "' are not two finite numbers lo < hi");
         frame.box.lo[k] = *lo;
         frame.box.hi[k] = *hi;
       }
       have_box = true;
     } else if (words[0] == "ATOMS") {
-      if (!have_timestep || !have_count || !have_box)
+      if (!header.have_timestep || !header.have_count || !have_box)
         fail("ITEM: ATOMS before the frame's TIMESTEP, NUMBER OF ATOMS and BOX BOUNDS");
       break;
     } else {
@@ -125,22 +121,24 @@ std::optional<ParticleFrame> LammpsDumpReader::next() {
     is_diameter = true;
   }
 
+  frame.timestep = header.timestep;
+  const std::int64_t count = header.count;
   frame.atoms.reserve(static_cast<std::size_t>(count));
   std::unordered_set<std::int64_t> seen;
   for (std::int64_t a = 0; a < count; ++a) {
-    if (!getLine(line))
+    if (!lines_.next(line))
       fail("the file ends after " + std::to_string(a) + " of " + std::to_string(count) + " atoms (truncated dump)");
     const auto f = text::split(line);
     if (f.size() != names.size())
       fail("atom line has " + std::to_string(f.size()) + " values for " + std::to_string(names.size()) + " columns");
     Atom atom;
-    const auto id = text::toInteger(f[static_cast<std::size_t>(id_col)]);
+    const auto id = text::parseInteger(f[static_cast<std::size_t>(id_col)]);
     if (!id) fail("atom id '" + std::string(f[static_cast<std::size_t>(id_col)]) + "' is not an integer");
     atom.id = *id;
     if (!seen.insert(atom.id).second) fail("atom id " + std::to_string(atom.id) + " appears twice in the frame");
     atom.type = type_col >= 0 ? std::string(f[static_cast<std::size_t>(type_col)]) : "1";
     for (int k = 0; k < 3; ++k) {
-      const auto v = text::toDouble(f[static_cast<std::size_t>(pos[k])]);
+      const auto v = text::parseNumber(f[static_cast<std::size_t>(pos[k])]);
       if (!v)
         fail("atom " + std::to_string(atom.id) + ": " + names[static_cast<std::size_t>(pos[k])] + " = '" +
              std::string(f[static_cast<std::size_t>(pos[k])]) + "' is not a finite number");
@@ -149,7 +147,7 @@ std::optional<ParticleFrame> LammpsDumpReader::next() {
           std::max(frame.position_digits, text::significantDigits(f[static_cast<std::size_t>(pos[k])]));
     }
     if (radius_col >= 0) {
-      const auto v = text::toDouble(f[static_cast<std::size_t>(radius_col)]);
+      const auto v = text::parseNumber(f[static_cast<std::size_t>(radius_col)]);
       if (!v || !(*v > 0))
         fail("atom " + std::to_string(atom.id) + ": " + names[static_cast<std::size_t>(radius_col)] + " = '" +
              std::string(f[static_cast<std::size_t>(radius_col)]) + "' is not a positive finite number");
@@ -163,55 +161,28 @@ std::optional<ParticleFrame> LammpsDumpReader::next() {
 
 LammpsLocalDumpReader::LammpsLocalDumpReader(std::istream& in, std::string source, std::string first,
                                              std::string second)
-    : in_(in), source_(std::move(source)), first_(std::move(first)), second_(std::move(second)) {}
+    : lines_(in, std::move(source)), first_(std::move(first)), second_(std::move(second)) {}
 
-bool LammpsLocalDumpReader::getLine(std::string& line) {
-  if (!std::getline(in_, line)) return false;
-  ++line_;
-  return true;
-}
-
-void LammpsLocalDumpReader::fail(const std::string& what) const {
-  throw ImportError(source_ + ":" + std::to_string(line_) + ": " + what);
-}
+void LammpsLocalDumpReader::fail(const std::string& what) const { lines_.fail(what); }
 
 std::optional<ContactFrame> LammpsLocalDumpReader::next() {
   std::string line;
-  do {
-    if (!getLine(line)) return std::nullopt;
-  } while (text::split(line).empty());
+  if (!lines_.nextNonBlank(line)) return std::nullopt;
   ContactFrame frame;
-  frame.source = source_;
-  bool have_timestep = false, have_count = false;
-  std::int64_t count = 0;
-  const auto need = [&](const char* what) {
-    if (!getLine(line)) fail(std::string("the file ends inside a frame (") + what + " expected)");
-  };
+  frame.source = lines_.source();
+  FrameHeader header;
+  const auto need = [&](const char* what) { lines_.require(line, what); };
   while (true) {
     if (!startsWith(line, kItem)) fail("expected an ITEM: line, found '" + line.substr(0, 60) + "'");
     const auto words = text::split(std::string_view(line).substr(kItem.size()));
     if (words.empty()) fail("empty ITEM: line");
-    if (words[0] == "TIMESTEP") {
-      need("the timestep");
-      const auto f = text::split(line);
-      const auto v = f.size() == 1 ? text::toInteger(f[0]) : std::nullopt;
-      if (!v) fail("timestep '" + line + "' is not an integer");
-      frame.timestep = *v;
-      have_timestep = true;
-    } else if (words[0] == "TIME" || words[0] == "UNITS") {
-      need("its value");
-    } else if (words.size() >= 3 && words[0] == "NUMBER" && words[1] == "OF" && words[2] == "ENTRIES") {
-      need("the number of entries");
-      const auto f = text::split(line);
-      const auto v = f.size() == 1 ? text::toInteger(f[0]) : std::nullopt;
-      if (!v || *v < 0) fail("number of entries '" + line + "' is not a non-negative integer");
-      count = *v;
-      have_count = true;
+    if (readSharedItem(lines_, words, line, "ENTRIES", header)) {
+      // TIMESTEP, NUMBER OF ENTRIES, TIME, UNITS
     } else if (words.size() >= 2 && words[0] == "BOX" && words[1] == "BOUNDS") {
-      const std::size_t lines = 3;
-      for (std::size_t k = 0; k < lines; ++k) need("a box bounds line");
+      for (int k = 0; k < 3; ++k) need("a box bounds line");
     } else if (words[0] == "ENTRIES") {
-      if (!have_timestep || !have_count) fail("ITEM: ENTRIES before the frame's TIMESTEP and NUMBER OF ENTRIES");
+      if (!header.have_timestep || !header.have_count)
+        fail("ITEM: ENTRIES before the frame's TIMESTEP and NUMBER OF ENTRIES");
       break;
     } else if (words[0] == "ATOMS") {
       fail("this is an atom dump (ITEM: ATOMS); a contact dump has ITEM: ENTRIES");
@@ -233,15 +204,17 @@ std::optional<ContactFrame> LammpsLocalDumpReader::next() {
     b_col = find(second_);
   }
   if (names.size() < 2) fail("ITEM: ENTRIES needs at least two columns (the atom ids of each pair)");
+  frame.timestep = header.timestep;
+  const std::int64_t count = header.count;
   frame.pairs.reserve(static_cast<std::size_t>(count));
   for (std::int64_t e = 0; e < count; ++e) {
-    if (!getLine(line))
+    if (!lines_.next(line))
       fail("the file ends after " + std::to_string(e) + " of " + std::to_string(count) + " entries (truncated dump)");
     const auto f = text::split(line);
     if (f.size() != names.size())
       fail("entry has " + std::to_string(f.size()) + " values for " + std::to_string(names.size()) + " columns");
-    const auto a = text::toInteger(f[static_cast<std::size_t>(a_col)]);
-    const auto b = text::toInteger(f[static_cast<std::size_t>(b_col)]);
+    const auto a = text::parseInteger(f[static_cast<std::size_t>(a_col)]);
+    const auto b = text::parseInteger(f[static_cast<std::size_t>(b_col)]);
     if (!a || !b) fail("entry '" + line.substr(0, 60) + "': the pair's atom ids are not integers");
     frame.pairs.emplace_back(*a, *b);
   }

@@ -26,7 +26,7 @@ inline std::vector<std::string_view> split(std::string_view line) {
 }
 
 // The whole token must be a finite number.
-inline std::optional<double> toDouble(std::string_view token) {
+inline std::optional<double> parseNumber(std::string_view token) {
   const std::string s(token);
   char* end = nullptr;
   errno = 0;
@@ -36,13 +36,13 @@ inline std::optional<double> toDouble(std::string_view token) {
 }
 
 // An integer, also when written as a float with no fraction (some local dumps write ids as 12.0).
-inline std::optional<std::int64_t> toInteger(std::string_view token) {
+inline std::optional<std::int64_t> parseInteger(std::string_view token) {
   const std::string s(token);
   char* end = nullptr;
   errno = 0;
   const long long v = std::strtoll(s.c_str(), &end, 10);
   if (!s.empty() && end == s.c_str() + s.size() && errno == 0) return v;
-  const auto d = toDouble(token);
+  const auto d = parseNumber(token);
   if (d && std::floor(*d) == *d && std::abs(*d) < 9e15) return static_cast<std::int64_t>(*d);
   return std::nullopt;
 }

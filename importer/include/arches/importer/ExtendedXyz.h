@@ -10,6 +10,7 @@
 #include <string>
 
 #include "arches/importer/ParticleFrame.h"
+#include "arches/importer/TextLines.h"
 
 namespace arches::importer {
 
@@ -19,9 +20,8 @@ class ExtendedXyzReader {
   std::optional<ParticleFrame> next();
 
  private:
-  std::istream& in_;
-  std::string source_;
-  std::size_t line_ = 0, frames_ = 0;
+  TextLines lines_;
+  std::size_t frames_ = 0;
   [[noreturn]] void fail(const std::string& what) const;
 };
 

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "arches/importer/ParticleFrame.h"
+#include "arches/importer/TextLines.h"
 
 namespace arches::importer {
 
@@ -26,10 +27,9 @@ class LammpsDumpReader {
   std::optional<ParticleFrame> next();
 
  private:
-  std::istream& in_;
-  std::string source_, radius_column_;
-  std::size_t line_ = 0, frames_ = 0;
-  bool getLine(std::string& line);
+  TextLines lines_;
+  std::string radius_column_;
+  std::size_t frames_ = 0;
   [[noreturn]] void fail(const std::string& what) const;
 };
 
@@ -40,10 +40,8 @@ class LammpsLocalDumpReader {
   std::optional<ContactFrame> next();
 
  private:
-  std::istream& in_;
-  std::string source_, first_, second_;
-  std::size_t line_ = 0;
-  bool getLine(std::string& line);
+  TextLines lines_;
+  std::string first_, second_;
   [[noreturn]] void fail(const std::string& what) const;
 };
 
