@@ -22,22 +22,6 @@ v1::AnalysisRequest defaultRequest() {
   return r;
 }
 
-namespace {
-
-// Contacts, tetrahedra and φ are computed for one sphere size; a polydisperse packing is refused
-// rather than measured as if monodisperse.
-void requireOneDiameter(const v1::Configuration& config) {
-  const auto differs = [&](const google::protobuf::RepeatedField<double>& d) {
-    return std::any_of(d.begin(), d.end(), [&](double x) { return x != config.diameter(); });
-  };
-  if (differs(config.diameters()) || differs(config.base_diameters()))
-    throw schema::InvalidConfiguration(
-        "invalid configuration: per-sphere diameters differ from diameter = " + std::to_string(config.diameter()) +
-        "; this analyzer handles one sphere size only");
-}
-
-}  // namespace
-
 v1::AnalysisRequest allRequest() {
   v1::AnalysisRequest r = defaultRequest();
   r.set_crystallinity(true);
@@ -54,7 +38,6 @@ void Analyzer::analyze(const v1::Configuration& config, const v1::AnalysisReques
   const auto t0 = std::chrono::steady_clock::now();
   out.Clear();
   schema::validate(config);
-  requireOneDiameter(config);
   const ConfigurationView view(config);
   const std::int32_t n = view.nMobile();
 

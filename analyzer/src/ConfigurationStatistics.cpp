@@ -86,19 +86,25 @@ double sliceVolume(double c, double radius, double lo, double hi) {
 SlabPackingFraction ConfigurationStatistics::packingFraction(const ConfigurationView& view, double margin_sigma) {
   SlabPackingFraction f;
   const double sigma = view.sigma();
-  const double radius = 0.5 * sigma;
   const PeriodicBox& box = view.box();
   const std::int32_t n = view.nMobile(), nb = view.nBase();
+  // Tops are centre + own radius. With one size the radius is added once after the maximum and
+  // the mean, as it always was; per sphere it goes into each top (a small sphere's centre can lie
+  // higher than a large one's whose top is higher).
+  const bool one_size = view.monodisperse();
+  const double radius = 0.5 * sigma;
+  const auto own = [&](std::int32_t id) { return one_size ? 0.0 : view.radius(id); };
+  const double shared = one_size ? radius : 0.0;
 
   f.base_top = 0.0;
   if (nb > 0) {
     double top = -std::numeric_limits<double>::infinity();
-    for (std::int32_t b = 0; b < nb; ++b) top = std::max(top, view.position(n + b).z());
-    f.base_top = top + radius;
+    for (std::int32_t b = 0; b < nb; ++b) top = std::max(top, view.position(n + b).z() + own(n + b));
+    f.base_top = top + shared;
   }
 
   // Free surface: columns at least 2σ wide, so each holds several top spheres, and the mean of
-  // their highest centres smooths the rough top layer.
+  // their highest tops smooths the rough top layer.
   // At most 1024 a side (boxes beyond 2048σ get wider columns), so a box as wide as validation
   // allows cannot ask for an impossible grid.
   constexpr double kMaxColumns = 1024;
@@ -111,7 +117,7 @@ SlabPackingFraction ConfigurationStatistics::packingFraction(const Configuration
     const int cx = static_cast<int>(std::clamp(std::floor(p.x() / box.lx * ncx), 0.0, ncx - 1.0));
     const int cy = static_cast<int>(std::clamp(std::floor(p.y() / box.ly * ncy), 0.0, ncy - 1.0));
     double& top = column_top_[static_cast<std::size_t>(cy) * ncx + cx];
-    top = std::max(top, p.z());
+    top = std::max(top, p.z() + own(i));
   }
   double sum = 0;
   int filled = 0;
@@ -120,7 +126,7 @@ SlabPackingFraction ConfigurationStatistics::packingFraction(const Configuration
       sum += top;
       ++filled;
     }
-  f.free_surface = filled > 0 ? sum / filled + radius : f.base_top;
+  f.free_surface = filled > 0 ? sum / filled + shared : f.base_top;
 
   f.z_min = f.base_top + margin_sigma * sigma;
   f.z_max = f.free_surface - margin_sigma * sigma;
@@ -131,19 +137,17 @@ SlabPackingFraction ConfigurationStatistics::packingFraction(const Configuration
 }
 
 double ConfigurationStatistics::packingFractionBetween(const ConfigurationView& view, double z_min, double z_max) {
-  const double radius = 0.5 * view.sigma();
   double volume = 0;
   for (std::int32_t id = 0; id < view.nMobile(); ++id)
-    volume += sliceVolume(view.position(id).z(), radius, z_min, z_max);
+    volume += sliceVolume(view.position(id).z(), view.radius(id), z_min, z_max);
   return volume / (view.box().lx * view.box().ly * (z_max - z_min));
 }
 
 std::vector<double> ConfigurationStatistics::packingFractionProfile(const ConfigurationView& view, double z0, double dz,
                                                                     std::size_t slabs) {
   std::vector<double> out(slabs, 0.0);
-  const double radius = 0.5 * view.sigma();
   for (std::int32_t i = 0; i < view.nMobile(); ++i) {
-    const double zc = view.position(i).z();
+    const double zc = view.position(i).z(), radius = view.radius(i);
     const auto first = static_cast<long long>(std::floor((zc - radius - z0) / dz));
     const auto last = static_cast<long long>(std::floor((zc + radius - z0) / dz));
     for (long long k = std::max(0ll, first); k <= last && k < static_cast<long long>(slabs); ++k)

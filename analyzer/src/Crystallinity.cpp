@@ -131,7 +131,11 @@ CrystallinityResult Crystallinity::compute(const ConfigurationView& view, const 
   const std::int32_t n = view.nMobile();
   const auto un = static_cast<std::size_t>(n);
   const PeriodicBox& box = view.box();
-  const double rc = t.cutoff * view.sigma();
+  // Pairs are neighbours closer than the cut-off times their mean diameter (dᵢ + dⱼ)/2, the
+  // first minimum of g(r) scaling with the contact distance of each kind of pair
+  // (docs/crystallinity.md); the search reaches the largest such distance. One size: t.cutoff σ.
+  const bool one_size = view.monodisperse();
+  const double rc = t.cutoff * view.maxDiameter();
   q6_.assign(un, 0.0);
   solid_.assign(un, 0);
   crystal_.assign(un, -1);
@@ -164,8 +168,13 @@ CrystallinityResult Crystallinity::compute(const ConfigurationView& view, const 
         if ((layer == own && j <= i) || (!mobile && j >= n)) return;
         const Vec3& q = positions_[static_cast<std::size_t>(j)];
         const double d2 = fast ? squaredSeparationNear(q, p, period) : box.minimumImage(q - p).squaredNorm();
+        double reach2 = rc2;
+        if (!one_size) {
+          const double reach = t.cutoff * (0.5 * (view.diameter(i) + view.diameter(j)));
+          reach2 = reach * reach;
+        }
         // A coincident centre gives no bond direction.
-        if (d2 < rc2 && d2 > 0) {
+        if (d2 < reach2 && d2 > 0) {
           pair_i_.push_back(mobile ? i : j);
           pair_j_.push_back(mobile ? j : i);
         }

@@ -27,20 +27,6 @@ v1::Configuration packing() {
   return synthetic::makeSyntheticPacking(o);
 }
 
-TEST(Analyzer, RefusesSpheresOfDifferentSizes) {
-  auto c = packing();
-  const int n = c.positions_size() / 3;
-  for (int i = 0; i < n; ++i) c.add_diameters(c.diameter());
-  EXPECT_NO_THROW(analyze(c, defaultRequest()));  // equal to `diameter`: one size after all
-  c.set_diameters(3, 1.2 * c.diameter());
-  try {
-    analyze(c, defaultRequest());
-    ADD_FAILURE() << "a polydisperse packing was analysed as monodisperse";
-  } catch (const schema::InvalidConfiguration& e) {
-    EXPECT_THAT(e.what(), HasSubstr("one sphere size only"));
-  }
-}
-
 TEST(Analyzer, ComputesOnlyWhatIsRequested) {
   const v1::Configuration c = packing();
   v1::AnalysisRequest only_states;

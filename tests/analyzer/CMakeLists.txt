@@ -1,6 +1,6 @@
 arches_add_test(analyzer_tests
   SOURCES MainAxis_TEST.cpp BridgeGeometry_TEST.cpp Properties_TEST.cpp Analyzer_TEST.cpp BridgeTracker_TEST.cpp
-          Crystallinity_TEST.cpp
+          Crystallinity_TEST.cpp Polydisperse_TEST.cpp
   LIBS arches_analyzer arches_analyzer_synthetic)
 
 # The executable's file mode and exit codes, driven as a subprocess.

@@ -1,5 +1,6 @@
 // Test helper: builds small Configuration messages by hand, referring to base spheres before
-// the number of mobile spheres (and so their ids) is known.
+// the number of mobile spheres (and so their ids) is known; spheres of other sizes than σ = 1
+// give the message its per-sphere diameter lists.
 #pragma once
 
 #include <array>
@@ -38,6 +39,10 @@ class ConfigurationBuilder {
     return static_cast<std::int32_t>(mobile_.size() - 1);
   }
   void setSupports(std::int32_t i, std::array<Ref, 3> supports) { supports_[i] = supports; }
+  // Once any sphere of a kind has a diameter of its own, the message lists every sphere of that
+  // kind (σ for the others).
+  void setMobileDiameter(std::int32_t i, double d) { setDiameter(mobile_diameters_, i, d); }
+  void setBaseDiameter(std::int32_t j, double d) { setDiameter(base_diameters_, j, d); }
   Vec3& mobilePosition(std::int32_t i) { return mobile_[i]; }
   Vec3& basePosition(std::int32_t j) { return base_[j]; }
 
@@ -57,10 +62,21 @@ class ConfigurationBuilder {
       for (int k = 0; k < 3; ++k) c.add_base_positions(p[k]);
     for (const auto& s : supports_)
       for (const Ref& r : s) c.add_supports(resolve(r, n));
+    if (!mobile_diameters_.empty())
+      for (std::size_t i = 0; i < mobile_.size(); ++i)
+        c.add_diameters(i < mobile_diameters_.size() ? mobile_diameters_[i] : 1.0);
+    if (!base_diameters_.empty())
+      for (std::size_t j = 0; j < base_.size(); ++j)
+        c.add_base_diameters(j < base_diameters_.size() ? base_diameters_[j] : 1.0);
     return c;
   }
 
  private:
+  static void setDiameter(std::vector<double>& list, std::int32_t k, double d) {
+    if (list.size() <= static_cast<std::size_t>(k)) list.resize(static_cast<std::size_t>(k) + 1, 1.0);
+    list[static_cast<std::size_t>(k)] = d;
+  }
+
   static std::int32_t resolve(const Ref& r, std::int32_t n) {
     switch (r.kind) {
       case Ref::Mobile:
@@ -79,6 +95,7 @@ class ConfigurationBuilder {
   bool periodic_;
   std::vector<Vec3> mobile_, base_;
   std::vector<std::array<Ref, 3>> supports_;
+  std::vector<double> mobile_diameters_, base_diameters_;
 };
 
 }  // namespace arches::analyzer::testing

@@ -47,15 +47,16 @@ class ConfigurationStatistics {
   static void tetrahedronVolumes(const ConfigurationView& view, std::span<double> volumes);
 
   // φ in the slab [base_top + margin, free_surface − margin]: exact sphere volume inside the slab
-  // (spherical caps) over Lx Ly × thickness. base_top is the highest base sphere centre + σ/2
-  // (0 without base spheres); free_surface is the mean, over columns of side ≥ 2σ, of the
-  // highest mobile centre + σ/2. margin is in units of σ.
+  // (spherical caps, each sphere with its own radius) over Lx Ly × thickness. base_top is the
+  // highest base sphere top, centre + its radius (0 without base spheres); free_surface is the
+  // mean, over columns of side ≥ 2σ, of the highest mobile sphere top in the column (σ/2 above
+  // the highest centre for one size). margin is in units of σ.
   SlabPackingFraction packingFraction(const ConfigurationView& view, double margin_sigma);
-  // φ of the mobile spheres between z_min < z_max: exact sphere–slab volumes over
-  // Lx Ly (z_max − z_min). The slab φ above is this on its own window, which starts above the
-  // base, so leaving the base spheres out changes nothing there.
+  // φ of the mobile spheres between z_min < z_max: exact sphere–slab volumes, each sphere with its
+  // own radius, over Lx Ly (z_max − z_min). The slab φ above is this on its own window, which
+  // starts above the top of the base, so leaving the base spheres out changes nothing there.
   static double packingFractionBetween(const ConfigurationView& view, double z_min, double z_max);
-  // φ(z) of the mobile spheres in the slabs [z0 + k dz, z0 + (k + 1) dz), k < slabs.
+  // φ(z) of the mobile spheres (each with its own radius) in the slabs [z0 + k dz, z0 + (k + 1) dz), k < slabs.
   static std::vector<double> packingFractionProfile(const ConfigurationView& view, double z0, double dz,
                                                     std::size_t slabs);
   // Height of the highest mobile centre (0 without mobile spheres).

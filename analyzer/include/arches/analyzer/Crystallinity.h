@@ -54,8 +54,9 @@ std::array<std::complex<double>, 7> sphericalHarmonics6(const Vec3& u);
 // Reusable: keeps its cell list and scratch arrays between calls. Not thread-safe.
 class Crystallinity {
  public:
-  // Neighbours are the pairs closer than cutoff × σ (minimum image along the periodic sides, none
-  // in z), base spheres included, so the first layer sees the base below it; only mobile spheres
+  // Neighbours are the pairs closer than cutoff × σ, or, when the spheres differ in size, cutoff ×
+  // the pair's mean diameter (dᵢ + dⱼ)/2 (minimum image along the periodic sides, none in z), base
+  // spheres included, so the first layer sees the base below it; only mobile spheres
   // get a q6 and are classified. Throws std::invalid_argument naming a threshold outside
   // cutoff > 0, −1 ≤ bond ≤ 1, min_bonds ≥ 1.
   CrystallinityResult compute(const ConfigurationView& view, const CrystallinityThresholds& thresholds);
@@ -69,7 +70,8 @@ class Crystallinity {
 
   // g(r) of the mobile centres in [margin, highest mobile centre − margin] against every sphere,
   // normalised by the slab's own number density (ideal-gas shells), into g (resized to
-  // round(r_max / bin) bins). Lengths in σ. False, and all zero, when the slab is empty or, as in
+  // round(r_max / bin) bins). Lengths in σ; with spheres of several sizes, the total g(r) of every
+  // pair, whatever its kinds. False, and all zero, when the slab is empty or, as in
   // compute(), r_max is not below half of each periodic side. Throws std::invalid_argument unless
   // 0 < bin ≤ r_max.
   bool pairDistribution(const ConfigurationView& view, double r_max, double bin, double margin, std::vector<double>& g);
