@@ -9,6 +9,8 @@ Per variant: ⟨Z⟩ as touching spheres per mobile sphere (arches' contact sear
 contact list) and LAMMPS's `compute contact/atom` mean over the mobile spheres; the fraction of
 spheres without three supports (friction-held and rattlers); p(α); the fraction of spheres in
 bridges of two or more; the mean bridge size over those; the mean θ of bridges with n >= 5.
+When the dump's mobile spheres have more than one radius, a second table gives the same per
+sphere size (LAMMPS's contact/atom, spheres without three supports, α, in bridges).
 """
 import argparse
 import json
@@ -27,6 +29,36 @@ def lammps_contacts(path):
     t, z = cols.index("type"), cols.index("c_z")
     values = [float(f[z]) for f in (l.split() for l in lines[start + 1:]) if len(f) == len(cols) and f[t] == "1"]
     return sum(values) / len(values)
+
+
+def mobile_atoms(path):
+    """(radius, c_z) of the type-1 atoms of the dump's last frame, in ascending id: the order of
+    the mobile spheres in an imported configuration."""
+    lines = open(path).read().splitlines()
+    start = max(i for i, l in enumerate(lines) if l.startswith("ITEM: ATOMS"))
+    cols = lines[start].split()[2:]
+    if "radius" not in cols:
+        return []
+    i, t, r = cols.index("id"), cols.index("type"), cols.index("radius")
+    z = cols.index("c_z") if "c_z" in cols else None
+    rows = [f for f in (l.split() for l in lines[start + 1:]) if len(f) == len(cols) and f[t] == "1"]
+    rows.sort(key=lambda f: int(f[i]))
+    return [(float(f[r]), float(f[z]) if z is not None else float("nan")) for f in rows]
+
+
+def by_size(label, atoms, a):
+    """Rows of the per-size table for one variant."""
+    sizes = {b["label"]: b["size"] for b in a.get("bridges", [])}
+    out = []
+    for radius in sorted({r for r, _ in atoms}):
+        ids = [k for k, (r, _) in enumerate(atoms) if r == radius]
+        alphas = [a["sphere_alpha"][k] for k in ids]
+        held = [x for x in alphas if x >= 0]
+        in_bridges = sum(sizes.get(a["sphere_bridge"][k], 1) >= 2 for k in ids)
+        out.append(f"| {label} | {2 * radius:g} | {len(ids)} | {sum(atoms[k][1] for k in ids) / len(ids):.3f} | "
+                   f"{100 * (len(ids) - len(held)) / len(ids):.1f} % | "
+                   f"{sum(held) / len(held) if held else float('nan'):.3f} | {100 * in_bridges / len(ids):.1f} % |")
+    return out
 
 
 def from_analysis(a):
@@ -83,10 +115,22 @@ def main():
         print(f"| {label} | {r['mobile_sphere_contacts']:.3f} | {lammps_contacts(dump):.3f} | {100 * without:.1f} % "
               f"({r['friction_held']} + {r['rattlers']}) | {' / '.join(f'{x:.3f}' for x in d['p_alpha'])} | "
               f"{100 * d['in_bridges']:.1f} % | {d['mean_size']:.2f} | {d['theta']:.1f}° |")
+    rows = []
+    for label, analysis, dump in zip(a.label, a.analysis, a.dump):
+        atoms = mobile_atoms(dump)
+        an = json.load(open(analysis))
+        an = an[-1] if isinstance(an, list) else an
+        if len({r for r, _ in atoms}) > 1 and len(atoms) == an["n_mobile"]:
+            rows += by_size(label, atoms, an)
     for run in a.mb_run:
         d = mehta_barker(a.mb_db, run)
         print(f"| Mehta–Barker {run} | — | — | 0 | {' / '.join(f'{x:.3f}' for x in d['p_alpha'])} | "
               f"{100 * d['in_bridges']:.1f} % | {d['mean_size']:.2f} | {d['theta']:.1f}° |")
+    if rows:
+        print()
+        print("| packing | diameter | spheres | Z, LAMMPS contact/atom | without three supports | mean α | in bridges (n ≥ 2) |")
+        print("|---|---|---|---|---|---|---|")
+        print("\n".join(rows))
 
 
 if __name__ == "__main__":
