@@ -1,6 +1,6 @@
 -- Example questions for the arches store (docs/pipeline.md describes every table).
 --   sqlite3 -header -column data/arches.db < scripts/query-examples.sql
--- Every query is plain SQL on the tables and views of schema version 5.
+-- Every query is plain SQL on the tables and views of schema version 6.
 
 -- Schema version and when it was applied.
 SELECT version, description, applied_at FROM schema_migrations;
@@ -32,6 +32,15 @@ FROM configuration_stats WHERE crystalline_fraction > 0.05 ORDER BY run_id, sequ
 -- Run means without the crystallised configurations.
 SELECT run_id, analysis_id, COUNT(*) AS configurations, AVG(phi_bulk), AVG(z_mean_eq1)
 FROM configuration_stats WHERE crystalline_fraction <= 0.05 GROUP BY run_id, analysis_id;
+
+-- Packings of several sizes (schema version 6): each configuration's range of diameters, and
+-- how the spheres of each size are held (alpha) and how many sit in bridges of two or more.
+SELECT run_id, sequence, analysis_id, diameter_min, diameter_max
+FROM configuration_stats WHERE diameter_max > diameter_min ORDER BY run_id, sequence, analysis_id;
+SELECT s.analysis_id, s.diameter, COUNT(*) AS spheres, AVG(s.alpha) AS mean_alpha,
+       AVG(CASE WHEN b.size >= 2 THEN 1.0 ELSE 0.0 END) AS in_bridges
+FROM spheres s JOIN bridges b ON b.analysis_id = s.analysis_id AND b.config_id = s.config_id AND b.label = s.bridge
+WHERE s.fixed = 0 GROUP BY s.analysis_id, s.diameter ORDER BY s.analysis_id, s.diameter;
 
 -- Bridge size distribution p(n) = n N(n) / N_tot over a whole run (first analysis).
 SELECT b.size, COUNT(*) AS n_bridges,

@@ -20,28 +20,34 @@ struct Bounds {
   double xlo, xhi, ylo, yhi, zlo, zhi;
 };
 
-// x and y span the periodic cell; it starts at 0 unless the generator centred it.
+// Radius of sphere k of a kind: its own where the configuration lists diameters, else diameter / 2.
+double radiusOf(const v1::Configuration& c, const google::protobuf::RepeatedField<double>& diameters, int k) {
+  return 0.5 * (diameters.empty() ? c.diameter() : diameters[k]);
+}
+
+// x and y span the periodic cell; it starts at 0 unless the generator centred it. z spans every
+// sphere, each with its own radius.
 Bounds boundsOf(const v1::Configuration& c) {
   double xmin = 0, ymin = 0, zmin = 0, zmax = 0;
   bool first = true;
-  auto scan = [&](const auto& pos) {
+  auto scan = [&](const auto& pos, const google::protobuf::RepeatedField<double>& diameters) {
     for (int i = 0; i + 2 < pos.size(); i += 3) {
+      const double r = radiusOf(c, diameters, i / 3);
       if (first) {
-        xmin = pos[i], ymin = pos[i + 1], zmin = zmax = pos[i + 2];
+        xmin = pos[i], ymin = pos[i + 1], zmin = pos[i + 2] - r, zmax = pos[i + 2] + r;
         first = false;
       }
       xmin = std::min(xmin, pos[i]);
       ymin = std::min(ymin, pos[i + 1]);
-      zmin = std::min(zmin, pos[i + 2]);
-      zmax = std::max(zmax, pos[i + 2]);
+      zmin = std::min(zmin, pos[i + 2] - r);
+      zmax = std::max(zmax, pos[i + 2] + r);
     }
   };
-  scan(c.positions());
-  scan(c.base_positions());
-  const double r = 0.5 * c.diameter();
+  scan(c.positions(), c.diameters());
+  scan(c.base_positions(), c.base_diameters());
   const double x0 = xmin < -1e-9 * c.diameter() ? -0.5 * c.box().lx() : 0.0;
   const double y0 = ymin < -1e-9 * c.diameter() ? -0.5 * c.box().ly() : 0.0;
-  return {x0, x0 + c.box().lx(), y0, y0 + c.box().ly(), std::min(0.0, zmin - r), zmax + r};
+  return {x0, x0 + c.box().lx(), y0, y0 + c.box().ly(), std::min(0.0, zmin), zmax};
 }
 
 template <class F>
@@ -52,7 +58,8 @@ void forEachSphere(const ExportData& d, F f) {
     const bool fixed = i >= n;
     const auto& p = fixed ? d.config.base_positions() : d.config.positions();
     const int k = fixed ? i - n : i;
-    f(i, fixed, p[3 * k], p[3 * k + 1], p[3 * k + 2], d.bridge[static_cast<std::size_t>(i)]);
+    const double r = radiusOf(d.config, fixed ? d.config.base_diameters() : d.config.diameters(), k);
+    f(i, fixed, p[3 * k], p[3 * k + 1], p[3 * k + 2], r, d.bridge[static_cast<std::size_t>(i)]);
   }
 }
 
@@ -104,8 +111,7 @@ void writeLammpsDump(std::ostream& out, const ExportData& d) {
   out << "ITEM: BOX BOUNDS pp pp ff\n";
   out << b.xlo << ' ' << b.xhi << '\n' << b.ylo << ' ' << b.yhi << '\n' << b.zlo << ' ' << b.zhi << '\n';
   out << "ITEM: ATOMS id type x y z radius bridge\n";
-  const double r = 0.5 * d.config.diameter();
-  forEachSphere(d, [&](int i, bool fixed, double x, double y, double z, std::int64_t bridge) {
+  forEachSphere(d, [&](int i, bool fixed, double x, double y, double z, double r, std::int64_t bridge) {
     out << i + 1 << ' ' << (fixed ? 2 : 1) << ' ' << x << ' ' << y << ' ' << z << ' ' << r << ' ' << bridge << '\n';
   });
 }
@@ -119,8 +125,7 @@ void writeExtendedXyz(std::ostream& out, const ExportData& d) {
   out << "Properties=species:S:1:pos:R:3:radius:R:1:bridge:I:1:fixed:I:1 pbc=\"T T F\" ";
   out << "run=\"" << d.config.run_id() << "\" sequence=" << d.config.sequence() << " cycle=" << d.config.cycle()
       << " analysis=" << d.analysis_id << '\n';
-  const double r = 0.5 * d.config.diameter();
-  forEachSphere(d, [&](int, bool fixed, double x, double y, double z, std::int64_t bridge) {
+  forEachSphere(d, [&](int, bool fixed, double x, double y, double z, double r, std::int64_t bridge) {
     out << (fixed ? 'B' : 'M') << ' ' << x << ' ' << y << ' ' << z << ' ' << r << ' ' << bridge << ' '
         << (fixed ? 1 : 0) << '\n';
   });
@@ -178,6 +183,19 @@ void writeBridgeGeometry(std::ostream& out, const ExportData& data, const std::v
         out << "null";
       else
         point(unwrapper.base()[next++]);
+    }
+    // Each sphere's own diameter, aligned with members and base (null for the floor).
+    out << "],\"member_diameters\":[";
+    for (std::size_t k = 0; k < bridges.members(label).size(); ++k)
+      out << (k ? "," : "") << view.diameter(bridges.members(label)[k]);
+    out << "],\"base_diameters\":[";
+    for (std::size_t k = 0; k < bridges.base(label).size(); ++k) {
+      const std::int32_t id = bridges.base(label)[k];
+      out << (k ? "," : "");
+      if (id == kFloorId)
+        out << "null";
+      else
+        out << view.diameter(id);
     }
     out << "],\"wraps\":" << (unwrapper.wraps() ? "true" : "false") << ",\"centre_of_mass\":";
     point(com);

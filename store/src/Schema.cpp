@@ -228,6 +228,34 @@ CREATE VIEW configuration_stats AS
   JOIN configuration_results r ON r.config_id = c.config_id
   JOIN analyses a ON a.analysis_id = r.analysis_id;
 )SQL"},
+      // Polydisperse packings (issue 19): each sphere's own diameter beside its position, and the
+      // range of sizes of each configuration, so that SQL can tell a packing of one size from a
+      // mixture and select spheres by size without decoding `raw`. runs.diameter stays the length
+      // unit σ (the message's `diameter`). Every configuration stored before had one size: the
+      // analyzer refused others, and the store keeps only analysed configurations. So the old rows
+      // are filled with their run's diameter (a rewrite of the spheres table, once).
+      {6, "per-sphere diameters and each configuration's range of sizes", R"SQL(
+ALTER TABLE configurations ADD COLUMN diameter_min REAL;  -- smallest sphere diameter, mobile and base
+ALTER TABLE configurations ADD COLUMN diameter_max REAL;  -- largest; equal to diameter_min for one size
+ALTER TABLE spheres ADD COLUMN diameter REAL;             -- the sphere's own diameter
+UPDATE configurations SET
+  diameter_min = (SELECT diameter FROM runs WHERE runs.run_id = configurations.run_id),
+  diameter_max = (SELECT diameter FROM runs WHERE runs.run_id = configurations.run_id);
+UPDATE spheres SET diameter = (SELECT c.diameter_min FROM configurations c WHERE c.config_id = spheres.config_id);
+DROP VIEW configuration_stats;
+CREATE VIEW configuration_stats AS
+  SELECT c.run_id, c.sequence, c.cycle, c.config_id, r.analysis_id, a.kind AS analysis_kind,
+         r.phi_bulk, r.z_mean_eq1, r.z_mean_contacts,
+         r.p_alpha0, r.p_alpha1, r.p_alpha2, r.p_alpha3,
+         r.n_stabilised, r.n_unstabilised, r.n_bridges, r.n_mobile, r.size_counts,
+         r.crystalline_fraction, r.n_crystalline, r.largest_crystal, r.q6_global,
+         1.0 * r.crystal_bonds_horizontal / NULLIF(r.crystal_bonds, 0) AS crystal_flat,
+         1.0 * r.crystal_bonds_aligned / NULLIF(r.crystal_bonds_horizontal, 0) AS crystal_axis,
+         c.diameter_min, c.diameter_max
+  FROM configurations c
+  JOIN configuration_results r ON r.config_id = c.config_id
+  JOIN analyses a ON a.analysis_id = r.analysis_id;
+)SQL"},
   };
   return list;
 }

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <limits>
 #include <utility>
 
 #include "arches/schema/ConfigurationIO.h"
@@ -59,8 +60,29 @@ std::string_view writeJsonArray(const Range& values, std::string& out) {
 
 std::int64_t i64(std::uint64_t v) { return static_cast<std::int64_t>(v); }
 
-constexpr int kSphereBlock = 32;  // rows per multi-row INSERT (2 + 11 x 32 parameters, far below the limit)
-constexpr int kSphereColumns = 13;
+// The smallest and largest diameter of the configuration's spheres, mobile and base; a kind
+// without a list has `diameter` (checkStorable() has checked the lists' lengths).
+std::pair<double, double> diameterRange(const v1::Configuration& c) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  const auto include = [&](const google::protobuf::RepeatedField<double>& d, int spheres) {
+    if (spheres == 0) return;
+    if (d.empty()) {
+      lo = std::min(lo, c.diameter());
+      hi = std::max(hi, c.diameter());
+    }
+    for (double x : d) {
+      lo = std::min(lo, x);
+      hi = std::max(hi, x);
+    }
+  };
+  include(c.diameters(), c.positions_size() / 3);
+  include(c.base_diameters(), c.base_positions_size() / 3);
+  if (!(lo <= hi)) lo = hi = c.diameter();
+  return {lo, hi};
+}
+
+constexpr int kSphereBlock = 32;  // rows per multi-row INSERT (2 + 12 x 32 parameters, far below the limit)
+constexpr int kSphereColumns = 14;
 constexpr int kBridgeBlock = 32;
 constexpr int kBridgeColumns = 23;
 
@@ -132,8 +154,8 @@ SqliteWriter::SqliteWriter(Database& db) : db_(db), json_buffers_(2 * kBridgeBlo
       "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14)");
   find_config_ = db_.prepare("SELECT config_id, raw FROM configurations WHERE run_id = ?1 AND sequence = ?2");
   insert_config_ = db_.prepare(
-      "INSERT INTO configurations(run_id, sequence, cycle, n_mobile, n_base, n_contacts, raw, stored_at) "
-      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
+      "INSERT INTO configurations(run_id, sequence, cycle, n_mobile, n_base, n_contacts, raw, stored_at, "
+      "diameter_min, diameter_max) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)");
   result_exists_ = db_.prepare(
       "SELECT 1 FROM configuration_results WHERE analysis_id = ?1 AND (config_id = ?2 OR stream_item = ?3)");
   insert_result_ = db_.prepare(
@@ -146,7 +168,7 @@ SqliteWriter::SqliteWriter(Database& db) : db_(db), json_buffers_(2 * kBridgeBlo
       "?23, ?24, ?25, ?26, ?27, ?28, ?29, ?30, ?31, ?32, ?33)");
   insert_sphere_ = db_.prepare(
       "INSERT INTO spheres(analysis_id, config_id, sphere_id, x, y, z, fixed, support0, support1, support2, "
-      "alpha, bridge, tetra_volume) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13)");
+      "alpha, bridge, tetra_volume, diameter) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14)");
   {
     // OR FAIL, not the default ABORT: a multi-row INSERT that may abort makes SQLite keep a
     // statement journal, in memory here, of every page the statement changes, so that an abort
@@ -155,7 +177,7 @@ SqliteWriter::SqliteWriter(Database& db) : db_(db), json_buffers_(2 * kBridgeBlo
     // undoes the rows the failing statement had written.
     std::string sql =
         "INSERT OR FAIL INTO spheres(analysis_id, config_id, sphere_id, x, y, z, fixed, support0, support1, support2, "
-        "alpha, bridge, tetra_volume) VALUES ";
+        "alpha, bridge, tetra_volume, diameter) VALUES ";
     sql += blockValues(kSphereBlock, kSphereColumns);
     insert_sphere_block_ = db_.prepare(sql);
     sql =
@@ -265,6 +287,8 @@ std::int64_t SqliteWriter::insertConfiguration(const v1::AnalysedResult& result,
   insert_config_.bind(5, static_cast<std::int64_t>(config.base_positions_size() / 3));
   insert_config_.bind(6, static_cast<std::int64_t>(config.contacts_size() / 2));
   insert_config_.bindBlob(7, result.configuration().data(), result.configuration().size()).bind(8, utcNow());
+  const auto [smallest, largest] = diameterRange(config);
+  insert_config_.bind(9, smallest).bind(10, largest);
   insert_config_.run();
   return db_.lastInsertRowid();
 }
@@ -286,6 +310,18 @@ void SqliteWriter::checkStorable(const v1::AnalysedResult& result, const v1::Con
       if (!std::isfinite((*field)[k]))
         refuse(std::string(field == &config.positions() ? "positions" : "base_positions") + "[" + std::to_string(k) +
                "] = " + std::to_string((*field)[k]) + " is not finite");
+  // Each sphere row carries its diameter: a list is empty (every sphere has `diameter`) or complete.
+  const std::pair<const char*, const google::protobuf::RepeatedField<double>*> lists[] = {
+      {"diameters", &config.diameters()}, {"base_diameters", &config.base_diameters()}};
+  for (const auto& [field, list] : lists) {
+    const int spheres = (list == &config.diameters() ? config.positions_size() : config.base_positions_size()) / 3;
+    if (!list->empty() && list->size() != spheres)
+      refuse(std::string(field) + " has " + std::to_string(list->size()) + " values for " + std::to_string(spheres) +
+             " spheres");
+    for (int k = 0; k < list->size(); ++k)
+      if (!std::isfinite((*list)[k]))
+        refuse(std::string(field) + "[" + std::to_string(k) + "] = " + std::to_string((*list)[k]) + " is not finite");
+  }
   const std::pair<const char*, double> sizes[] = {
       {"box.lx", config.box().lx()}, {"box.ly", config.box().ly()}, {"diameter", config.diameter()}};
   for (const auto& [field, v] : sizes)
@@ -365,8 +401,10 @@ SqliteWriter::Outcome SqliteWriter::store(std::int64_t analysis_id, const v1::An
     const bool fixed = i >= n;
     const auto& pos = fixed ? config.base_positions() : config.positions();
     const int k = static_cast<int>(fixed ? i - n : i);
+    const auto& own = fixed ? config.base_diameters() : config.diameters();
     s.bind(first, i).bind(first + 1, pos[3 * k]);
     s.bind(first + 2, pos[3 * k + 1]).bind(first + 3, pos[3 * k + 2]).bind(first + 4, static_cast<std::int64_t>(fixed));
+    s.bind(first + 11, own.empty() ? config.diameter() : own[k]);
     if (fixed) {
       for (int c = 5; c <= 10; ++c) s.bindNull(first + c);
       return;

@@ -90,5 +90,63 @@ TEST(Exporter, BridgeGeometryRefusesUnknownOrDifferentlyNumberedLabelsBeforeWrit
   }
 }
 
+// The fixture with spheres of four sizes (exact in binary, so the 17-digit text is short).
+ExportData storedPolydisperse(testing::TempDatabase& tmp) {
+  Database db(tmp.path);
+  SqliteWriter writer(db);
+  auto c = testing::smallConfiguration("p", 3);
+  for (double d : {1.0, 0.75, 1.25}) c.add_diameters(d);
+  c.add_base_diameters(1.5);
+  writer.store(writer.ensureStream("s", v1::STREAM_KIND_RUN, {}).analysis_id, testing::smallResult("s", 0, c), c);
+  return loadForExport(db, "p", 3);
+}
+
+TEST(Exporter, EachSphereKeepsItsOwnDiameterThroughTheStore) {
+  testing::TempDatabase tmp;
+  const ExportData d = storedPolydisperse(tmp);
+  ASSERT_EQ(d.config.diameters_size(), 3) << "the stored bytes keep the lists";
+  EXPECT_EQ(d.config.diameters(1), 0.75);
+  ASSERT_EQ(d.config.base_diameters_size(), 1);
+  EXPECT_EQ(d.config.base_diameters(0), 1.5);
+
+  std::ostringstream dump;
+  writeLammpsDump(dump, d);
+  const auto l = lines(dump.str());
+  ASSERT_EQ(l.size(), 9u + 4u);
+  EXPECT_EQ(l[7].rfind("-0.25 ", 0), 0u) << "z reaches the bottom of the largest sphere: " << l[7];
+  EXPECT_EQ(l[9], "1 1 0.5 0.5 0.5 0.5 0");
+  EXPECT_EQ(l[10], "2 1 1.5 0.5 0.5 0.375 1");
+  EXPECT_EQ(l[12], "4 2 3 3 0.5 0.75 -1");
+
+  std::ostringstream xyz;
+  writeExtendedXyz(xyz, d);
+  const auto x = lines(xyz.str());
+  ASSERT_EQ(x.size(), 2u + 4u);
+  EXPECT_EQ(x[3], "M 1.5 0.5 0.5 0.375 1 0");
+  EXPECT_EQ(x[5], "B 3 3 0.5 0.75 -1 1");
+
+  // The analyzer's bridges 0 (sphere 0 on the floor) and 2 (sphere 2 on 0, 1 and the base sphere).
+  std::ostringstream bridges;
+  writeBridgeGeometry(bridges, d, {0});
+  EXPECT_NE(bridges.str().find("\"member_diameters\":[1],\"base_diameters\":[null]"), std::string::npos)
+      << bridges.str();
+}
+
+TEST(Exporter, BridgeGeometryGivesTheDiametersOfMembersAndBase) {
+  testing::TempDatabase tmp;
+  ExportData d = storedPolydisperse(tmp);
+  d.analysis_id = 0;  // label by the analyzer alone (the fixture's stored labels are another numbering)
+  std::ostringstream out;
+  writeBridgeGeometry(out, d, {2});
+  EXPECT_NE(out.str().find("\"members\":[2]"), std::string::npos) << out.str();
+  EXPECT_NE(out.str().find("\"member_diameters\":[1.25],\"base_diameters\":[1,0.75,1.5]"), std::string::npos)
+      << out.str();
+  // One size: every diameter is `diameter`.
+  testing::TempDatabase other;
+  std::ostringstream plain;
+  writeBridgeGeometry(plain, stored(other), {0});
+  EXPECT_NE(plain.str().find("\"member_diameters\":[1],\"base_diameters\":[null]"), std::string::npos) << plain.str();
+}
+
 }  // namespace
 }  // namespace arches::store

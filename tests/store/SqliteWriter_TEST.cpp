@@ -1,5 +1,7 @@
 // Schema migrations and the writer: rows land where the docs say, and storing twice is a no-op.
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -157,6 +159,94 @@ TEST(Schema, AVersion4DatabaseGainsTheCrystallinityColumnsAndKeepsItsRows) {
   EXPECT_DOUBLE_EQ(shares.columnDouble(1), 1.0);
   EXPECT_EQ(shares.columnInt(2), 2);
   EXPECT_EQ(count(db, "SELECT COUNT(*) FROM configuration_results"), 2);
+}
+
+TEST(Schema, AVersion5DatabaseGainsTheDiametersOfItsOneSizeRows) {
+  testing::TempDatabase tmp;
+  makeOldDatabase(tmp.path, 5);
+  {
+    Database old(tmp.path);
+    old.exec(
+        "UPDATE runs SET diameter = 1.5; "
+        "INSERT INTO spheres(analysis_id, config_id, sphere_id, x, y, z, fixed) VALUES (1, 1, 0, 1, 1, 0.75, 0)");
+  }
+  Database db(tmp.path);
+  ASSERT_EQ(currentSchemaVersion(db), 5);
+  EXPECT_EQ(migrate(db), latestSchemaVersion());
+  EXPECT_EQ(count(db, "SELECT COUNT(*) FROM schema_migrations WHERE version = 6"), 1);
+  // Stored before, so of one size: the run's diameter everywhere, in the tables and the view.
+  Statement config = db.prepare("SELECT diameter_min, diameter_max FROM configurations WHERE config_id = 1");
+  ASSERT_TRUE(config.step());
+  EXPECT_EQ(config.columnDouble(0), 1.5);
+  EXPECT_EQ(config.columnDouble(1), 1.5);
+  Statement sphere = db.prepare("SELECT diameter, z FROM spheres WHERE config_id = 1 AND sphere_id = 0");
+  ASSERT_TRUE(sphere.step());
+  EXPECT_EQ(sphere.columnDouble(0), 1.5);
+  EXPECT_EQ(sphere.columnDouble(1), 0.75);
+  Statement view =
+      db.prepare("SELECT diameter_min, diameter_max, run_id FROM configuration_stats WHERE analysis_id = 1");
+  ASSERT_TRUE(view.step());
+  EXPECT_EQ(view.columnDouble(0), 1.5);
+  EXPECT_EQ(view.columnText(2), "old-run");
+}
+
+TEST(SqliteWriter, EverySphereRowHasItsOwnDiameterAndTheConfigurationItsRange) {
+  testing::TempDatabase tmp;
+  Database db(tmp.path);
+  SqliteWriter writer(db);
+  auto poly = smallConfiguration("poly", 0);
+  for (double d : {1.0, 0.75, 1.25}) poly.add_diameters(d);
+  poly.add_base_diameters(1.5);
+  const auto plain = smallConfiguration("plain", 0);
+  const std::int64_t analysis = writer.ensureStream("s", v1::STREAM_KIND_RUN, {}).analysis_id;
+  EXPECT_EQ(writer.store(analysis, smallResult("s", 0, poly), poly), SqliteWriter::Outcome::Stored);
+  EXPECT_EQ(writer.store(analysis, smallResult("s", 1, plain), plain), SqliteWriter::Outcome::Stored);
+  Statement rows = db.prepare(
+      "SELECT s.diameter FROM spheres s JOIN configurations c USING (config_id) WHERE c.run_id = ?1 "
+      "ORDER BY s.sphere_id");
+  for (const auto& [run, expected] :
+       {std::pair<std::string, std::vector<double>>{"poly", {1.0, 0.75, 1.25, 1.5}}, {"plain", {1.0, 1.0, 1.0, 1.0}}}) {
+    rows.bind(1, run);
+    std::vector<double> got;
+    while (rows.step()) got.push_back(rows.columnDouble(0));
+    rows.reset();
+    EXPECT_EQ(got, expected) << run;
+  }
+  Statement range =
+      db.prepare("SELECT diameter_min, diameter_max FROM configuration_stats WHERE run_id = ?1 AND analysis_id = ?2");
+  range.bind(1, std::string("poly")).bind(2, analysis);
+  ASSERT_TRUE(range.step());
+  EXPECT_EQ(range.columnDouble(0), 0.75);
+  EXPECT_EQ(range.columnDouble(1), 1.5);
+  range.reset();
+  range.bind(1, std::string("plain")).bind(2, analysis);
+  ASSERT_TRUE(range.step());
+  EXPECT_EQ(range.columnDouble(0), 1.0);
+  EXPECT_EQ(range.columnDouble(1), 1.0);
+  // The stored bytes are the configuration's, lists included.
+  Statement raw = db.prepare("SELECT raw FROM configurations WHERE run_id = 'poly'");
+  ASSERT_TRUE(raw.step());
+  v1::Configuration back;
+  ASSERT_TRUE(back.ParseFromString(raw.columnBlob(0)));
+  EXPECT_EQ(std::vector<double>(back.diameters().begin(), back.diameters().end()),
+            (std::vector<double>{1.0, 0.75, 1.25}));
+  EXPECT_EQ(back.base_diameters(0), 1.5);
+}
+
+TEST(SqliteWriter, RefusesAnIncompleteDiameterList) {
+  testing::TempDatabase tmp;
+  Database db(tmp.path);
+  SqliteWriter writer(db);
+  auto c = smallConfiguration("short", 0);
+  c.add_diameters(1.0);
+  const std::int64_t analysis = writer.ensureStream("s", v1::STREAM_KIND_RUN, {}).analysis_id;
+  try {
+    writer.store(analysis, smallResult("s", 0, c), c);
+    ADD_FAILURE() << "a list of one diameter for three spheres was stored";
+  } catch (const UnstorableItem& e) {
+    EXPECT_NE(std::string(e.what()).find("diameters has 1 values for 3 spheres"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(count(db, "SELECT COUNT(*) FROM spheres"), 0);
 }
 
 TEST(SqliteWriter, CrystallinityIsNullWhereNotAskedForOrUndefined) {

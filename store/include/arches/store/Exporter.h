@@ -25,13 +25,16 @@ struct ExportData {
 ExportData loadForExport(Database& db, const std::string& run_id, std::uint64_t sequence,
                          std::optional<std::int64_t> analysis_id = std::nullopt);
 
-// type 1 = mobile, 2 = base; ids are 1-based (LAMMPS convention) = sphere id + 1.
+// type 1 = mobile, 2 = base; ids are 1-based (LAMMPS convention) = sphere id + 1. The radius
+// column is each sphere's own (diameters / base_diameters of the message, else diameter / 2), as
+// in the XYZ export.
 void writeLammpsDump(std::ostream& out, const ExportData& data);
 // species M (mobile) and B (base); Properties=species:S:1:pos:R:3:radius:R:1:bridge:I:1:fixed:I:1
 void writeExtendedXyz(std::ostream& out, const ExportData& data);
 // One JSON object per line for each bridge label asked for: its member and base ids and their
 // centres unwrapped into one connected image by the analyzer (PeriodicUnwrapper, the code behind
-// the stored θ and M), the wraps flag and the unwrapped centre of mass. Labels are the analyzer's
+// the stored θ and M), each one's diameter (member_diameters, base_diameters; null for the
+// floor), the wraps flag and the unwrapped centre of mass. Labels are the analyzer's
 // (0 = largest), the ones the stored analysis uses; throws StoreError for a label that does not exist.
 void writeBridgeGeometry(std::ostream& out, const ExportData& data, const std::vector<std::uint32_t>& labels);
 
