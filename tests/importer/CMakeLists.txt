@@ -1,5 +1,6 @@
 # The importers: readers, support inference, and the round trip through the store's LAMMPS export.
 arches_add_test(importer_tests SOURCES Readers_TEST.cpp SupportInference_TEST.cpp RoundTrip_TEST.cpp
+          PolydisperseImport_TEST.cpp
   LIBS arches_importer arches_generator arches_store arches_analyzer)
 
 if(TARGET arches-import)
