@@ -474,7 +474,7 @@ py::dict analyzeArrays(const py::object& positions_obj, double lx, double ly, bo
     frame.box.periodic[0] = periodic_x;
     frame.box.periodic[1] = periodic_y;
     frame.atoms.resize(static_cast<std::size_t>(n + nb));
-    double top = 0;
+    double top = 0, largest = diameter;
     for (py::ssize_t i = 0; i < n + nb; ++i) {
       importer::Atom& a = frame.atoms[static_cast<std::size_t>(i)];
       const bool mobile = i < n;
@@ -486,9 +486,10 @@ py::dict analyzeArrays(const py::object& positions_obj, double lx, double ly, bo
       if (diameters || base_diameters) {
         const std::optional<F64>& d = mobile ? diameters : base_diameters;
         a.radius = (d ? d->data()[mobile ? i : i - n] : diameter) / 2;
+        largest = std::max(largest, 2 * a.radius);
       }
     }
-    frame.box.hi[2] = top + diameter;
+    frame.box.hi[2] = top + largest;
     importer::ImportOptions options;
     options.base_types = {"base"};
     options.floor = 0.0;

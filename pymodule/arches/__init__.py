@@ -55,8 +55,10 @@ def analyze(positions, box=None, *, base_positions=None, periodic=(True, True), 
     contacts (K, 2) sphere pairs by id if given (floor contacts always come from the geometry),
     else every pair within (dᵢ + dⱼ)/2 · (1 + contact_tolerance); spheres overlapping by more than
     overlap_tolerance are a ValueError. friction: "exclude" or "nearest" for the spheres no
-    frictionless balance holds. diameters / base_diameters: per sphere; sizes other than
-    `diameter` are refused by the analyzer (one size only) with a ValueError.
+    frictionless balance holds. diameters / base_diameters: per sphere (None: every sphere of that
+    kind has `diameter`); contacts, supports, φ and the invariants then use each sphere's own size
+    (docs/analyzer.md, "Spheres of several sizes"). With inferred supports and per-sphere
+    diameters, the length unit is the importer's, the mean mobile diameter.
 
     request: None (everything) or a subset of DESCRIPTORS; axis "exact" or "sampled".
 

@@ -146,11 +146,26 @@ class BadInput(unittest.TestCase):
     def test_below_the_floor(self):
         self.assertValueError("below the floor", [[1, 1, 0.2]], box=(5, 5))
 
-    def test_two_sizes_refused_by_the_analyzer(self):
-        self.assertValueError("one sphere size only", [[1, 1, 0.5], [3, 3, 0.6]], box=(5, 5), diameters=[1.0, 1.2])
-        # The same sizes as `diameter` are one size.
-        r = arches.analyze([[1, 1, 0.5], [3, 3, 0.5]], box=(5, 5), diameters=[1.0, 1.0])
+    def test_spheres_of_two_sizes_are_measured_with_their_own_radii(self):
+        # A sphere of diameter 0.6 on three touching base spheres of diameter 1 (side 1): it
+        # touches them at 0.8, which one size would call a 20 % overlap; and one of diameter 0.6
+        # on the floor at z = 0.3, below where a unit sphere could sit.
+        side, contact = 1.0, 0.8
+        h = (contact ** 2 - side ** 2 / 3) ** 0.5
+        base = [[2, 2, 0.5], [3, 2, 0.5], [2.5, 2 + 3 ** 0.5 / 2, 0.5]]
+        top = [[2.5, 2 + 3 ** 0.5 / 6, 0.5 + h], [4.5, 4.5, 0.3]]
+        r = arches.analyze(top, box=(6, 6), base_positions=base, diameters=[0.6, 0.6], base_diameters=[1, 1, 1])
+        self.assertEqual(sorted(r["supports"][0].tolist()), [2, 3, 4])
+        self.assertEqual(r["supports"][1].tolist(), [-1, -1, -1])
         self.assertEqual(r["alpha"].tolist(), [0, 0])
+        self.assertEqual(r["inference"]["balanced"], 1)
+        self.assertEqual(r["inference"]["on_floor"], 1)
+        self.assertAlmostEqual(r["tetrahedron_volume"][0], side ** 2 * 3 ** 0.5 / 4 * h / 3, places=12)
+        # Lists equal to `diameter` are one size: the same analysis as without them.
+        one = arches.analyze([[1, 1, 0.5], [3, 3, 0.5]], box=(5, 5))
+        listed = arches.analyze([[1, 1, 0.5], [3, 3, 0.5]], box=(5, 5), diameters=[1.0, 1.0])
+        self.assertEqual(listed["alpha"].tolist(), [0, 0])
+        self.assertEqual(listed["z_mean_eq1"], one["z_mean_eq1"])
 
     def test_invalid_supports(self):
         mobile, base, supports = mutual_pair()
