@@ -97,3 +97,37 @@ TEST(ImportCli, BadInputIsRefusedAndLeavesNoOutput) {
               "--diameter 1"),
       0);
 }
+
+TEST(ImportCli, ReadsLiggghtsDumpsWithTheirContactLists) {
+  // The layout LIGGGHTS's tutorials write: `dump custom ... id type type x y z ix iy iz vx vy vz fx
+  // fy fz omegax omegay omegaz radius` (type twice), walls `ff` in z, and the contacts from
+  // `compute pgl all pair/gran/local pos id force` with `dump local ... c_pgl[1] ... c_pgl[12]`: six
+  // positions, then the two ids and a periodicity flag, then the force. The column names pick the ids.
+  const std::string header =
+      "ITEM: TIMESTEP\n2000\nITEM: NUMBER OF ATOMS\n5\nITEM: BOX BOUNDS pp pp ff\n0 4\n0 4\n0 10\n"
+      "ITEM: ATOMS id type type x y z ix iy iz vx vy vz fx fy fz omegax omegay omegaz radius\n";
+  const std::string tail = " 0 0 0 0 0 0 0 0 0 0 0 0 0.5\n";
+  // Mobile 1 on the floor; mobile 2 on top of it; base sphere 5 (type 2) apart.
+  const std::string atoms = "1 1 1 1 1 0.5" + tail + "2 1 1 1 1 1.5" + tail + "3 1 1 3 1 0.5" + tail + "4 1 1 3 3 0.5" +
+                            tail + "5 2 2 1 3 0.5" + tail;
+  const std::string in = write("liggghts.dump", header + atoms);
+  std::string entries = "ITEM: ENTRIES";
+  for (int c = 1; c <= 12; ++c) entries += " c_pgl[" + std::to_string(c) + "]";
+  const std::string pairs = write("liggghts_pairs.dump",
+                                  "ITEM: TIMESTEP\n2000\nITEM: NUMBER OF ENTRIES\n1\nITEM: BOX BOUNDS pp pp ff\n0 4\n0 "
+                                  "4\n0 10\n" +
+                                      entries + "\n1 1 0.5 1 1 1.5 2 1 0 0 0 -1.2\n");
+  const std::string out = temp("liggghts.pb");
+  ASSERT_EQ(
+      run(in + " --base-type 2 --contacts " + pairs + " --contact-columns c_pgl[7],c_pgl[8] --overwrite -o " + out), 0);
+  const auto configs = arches::schema::readConfigurations(out);
+  ASSERT_EQ(configs.size(), 1u);
+  EXPECT_EQ(configs[0].cycle(), 2000u);
+  EXPECT_EQ(configs[0].positions_size(), 12);
+  EXPECT_EQ(configs[0].base_positions_size(), 3);
+  EXPECT_EQ(configs[0].supports(0), -1) << "sphere 1 rests on the floor";
+  // Sphere 2 rests on sphere 1 alone: one contact cannot hold it without friction.
+  EXPECT_NO_THROW(arches::schema::validate(configs[0]));
+  // The default columns (the first two, positions) are no ids: refused as input.
+  EXPECT_EQ(run(in + " --base-type 2 --contacts " + pairs + " --overwrite -o " + out), 3);
+}
