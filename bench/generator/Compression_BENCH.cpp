@@ -1,5 +1,6 @@
-// The Monte Carlo compression alone, with its look-ahead on and off, on one shaken and expanded
-// bed per N (a preset's run after two cycles, box widened as √N as in bench_shaking). Every
+// The Monte Carlo compression alone, with its look-ahead on and off, on one shaken, expanded and
+// partly compressed bed per N (a preset's run after two cycles, box widened as √N as in
+// bench_shaking, then a third of the compression's sweeps). Every
 // iteration compresses a copy of the same bed from the same seed, so both settings do exactly the
 // same moves and only their speed differs; interleave the repetitions so drift cancels:
 //   bench_compression --benchmark_filter='Compression/100000/' --benchmark_repetitions=6 \
@@ -47,7 +48,14 @@ const Bed& bedOf(std::size_t n) {
     for (std::size_t i = 0; i < packing.size(); ++i)
       cells.insert(static_cast<int>(i), packing.position(static_cast<int>(i)));
     arches::generator::expand(packing, cells, params.amplitude, arches::generator::expansionOrigin(packing));
-    bed = std::make_unique<Bed>(Bed{std::move(packing), run.monteCarloStep(), params});
+    // A third of the compression first: the timed sweeps are then the steady part that makes most
+    // of its cost, not the first ones after the expansion, where most moves are accepted.
+    arches::generator::MonteCarloOptions first = params.compression;
+    first.sweeps = params.compression.sweeps / 3;
+    arches::generator::MonteCarlo mc(packing, cells);
+    arches::Random random(5);
+    const double step = mc.compress(random, first, run.monteCarloStep()).final_step;
+    bed = std::make_unique<Bed>(Bed{std::move(packing), step, params});
   }
   return *bed;
 }
