@@ -12,7 +12,3 @@ target_link_libraries(bench_drop_and_roll PRIVATE arches_generator benchmark::be
 # Numerical-stability campaign of the drop and roll (docs/numerics.md): every turn audited.
 add_executable(arches-turn-stress turn_stress.cpp)
 target_link_libraries(arches-turn-stress PRIVATE arches_generator_stress CLI11::CLI11 spdlog::spdlog arches_warnings)
-
-# The Monte Carlo compression alone, its look-ahead on and off (docs/shaking.md, "Cost").
-add_executable(bench_compression Compression_BENCH.cpp)
-target_link_libraries(bench_compression PRIVATE arches_generator benchmark::benchmark arches_warnings)

@@ -3,7 +3,6 @@
 // process so the peak RSS belongs to that size:
 //   bench_shaking --benchmark_filter='ShakingCycle/2200/'
 // Two cycles run untimed first, so the timed ones start from a shaken (not sequential) packing.
-// ARCHES_BENCH_LOOK_AHEAD_FROM sets MonteCarloOptions::look_ahead_from (0: always, huge: never).
 #include <cmath>
 #include <cstdlib>
 #include <string>
@@ -24,9 +23,6 @@ void ShakingCycle(benchmark::State& state) {
   const double side = 6.0 * std::sqrt(static_cast<double>(params.initial.n) / 2200.0);
   params.initial.box = arches::PeriodicBox{side, side};
   params.cycles = 1000;
-  // The compression's look-ahead threshold (spheres), to time it on and off at one N.
-  if (const char* from = std::getenv("ARCHES_BENCH_LOOK_AHEAD_FROM"))
-    params.compression.look_ahead_from = std::strtoull(from, nullptr, 10);
   arches::generator::ShakingRun run(params);
   for (int warm = 0; warm < 2; ++warm) run.runCycle();
   arches::generator::CycleTiming sum;

@@ -2,12 +2,10 @@
 #include "arches/generator/MonteCarlo.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
-#include <type_traits>
 
 namespace arches::generator {
 
@@ -122,83 +120,14 @@ SweepCount MonteCarlo::sweep(Random& random, double step, double temperature) {
   // cheaper on the cell list than building Verlet lists with a skin for that step, which the
   // compression would then carry for hundreds of sweeps; the decisions are the same.
   syncCells();
-  const SweepCount count = runSweep(random, step, temperature, NeighbourSource::Cells, false);
+  const SweepCount count = runSweep(random, step, temperature, NeighbourSource::Cells);
   if (count.accepted > 0) built_ = false;  // the lists no longer know where the spheres are
   return count;
 }
 
-namespace {
-
-// Loads the cache lines of `bytes` bytes at `p` ahead of use.
-inline void prefetchSpan(const void* p, std::size_t bytes) {
-  __builtin_prefetch(p);
-  __builtin_prefetch(static_cast<const char*>(p) + bytes - 1);
-}
-
-// Which spheres the coming trials will pick, read off the numbers drawn ahead. A trial takes its
-// sphere's number, three displacements (z first) and, if uphill at finite temperature, a Metropolis
-// number (an uphill trial cannot end below the floor, so nothing else decides it): the stream alone
-// says where each trial's numbers start. A wrong guess would only cost time; runTrials checks each
-// trial against its guess and restarts the guesses where they fail.
-template <class Stream>
-class TrialScout {
- public:
-  static constexpr std::uint64_t kFar = 4, kNear = 2;
-
-  TrialScout(Stream& random, std::size_t n_mobile, bool thermal)
-      : random_(random), n_mobile_(n_mobile), n_mobile_real_(static_cast<double>(n_mobile)), uphill_draws_(thermal) {}
-
-  // Restarts at `trial`, whose sphere's number is the last one taken, guessing kFar trials on.
-  template <class Load>
-  void restart(std::uint64_t trial, const Load& load) {
-    number_at_ = random_.taken() - 1;
-    trial_ = trial;
-    guessed_at_[trial % kKept] = number_at_;
-    guessUpTo(trial + kFar, load);
-  }
-  bool onTrack(std::uint64_t trial) const { return guessed_at_[trial % kKept] == random_.taken() - 1; }
-  // Guesses every trial up to `trial` (or the sweep's last), calling load(sphere) for each.
-  template <class Load>
-  void guessUpTo(std::uint64_t trial, const Load& load) {
-    while (trial_ < trial && trial_ + 1 < n_mobile_) {
-      // Branch-free: the comparison is a coin toss, which a branch would mispredict half the time.
-      number_at_ +=
-          4 + (uphill_draws_ & static_cast<std::uint64_t>(random_.peek(number_at_ + 1 - random_.taken()) > 0.5));
-      ++trial_;
-      const auto m = static_cast<std::size_t>(random_.peek(number_at_ - random_.taken()) * n_mobile_real_);
-      guessed_at_[trial_ % kKept] = number_at_;
-      guessed_mobile_[trial_ % kKept] = m;
-      load(m);
-    }
-  }
-  std::size_t mobileOf(std::uint64_t trial) const { return guessed_mobile_[trial % kKept]; }
-
- private:
-  static constexpr std::uint64_t kKept = 8;  // > kFar, a power of two
-  Stream& random_;
-  std::size_t n_mobile_;
-  double n_mobile_real_;
-  std::uint64_t uphill_draws_;
-  std::uint64_t number_at_ = 0;  // stream index of the last guessed trial's sphere number
-  std::uint64_t trial_ = 0;      // the last guessed trial
-  std::array<std::uint64_t, kKept> guessed_at_{};
-  std::array<std::size_t, kKept> guessed_mobile_{};
-};
-
-}  // namespace
-
-SweepCount MonteCarlo::runSweep(Random& random, double step, double temperature, NeighbourSource source,
-                                bool look_ahead) {
-  if (look_ahead && source == NeighbourSource::VerletLists) return runTrials<true>(random, step, temperature, source);
-  return runTrials<false>(random, step, temperature, source);
-}
-
-template <bool kLookAhead>
-SweepCount MonteCarlo::runTrials(Random& shared_random, double step, double temperature, NeighbourSource source) {
+SweepCount MonteCarlo::runSweep(Random& shared_random, double step, double temperature, NeighbourSource source) {
   // A local copy keeps the generator's state in registers across the loop (written back below).
-  // With the look-ahead its numbers are drawn ahead so the coming trials' spheres are known; the
-  // state written back is then the one drawing each number on demand leaves.
-  std::conditional_t<kLookAhead, RandomAhead, Random> random(shared_random);
+  Random random = shared_random;
   const bool lists = source == NeighbourSource::VerletLists;
   SweepCount count;
   const std::size_t n_mobile = packing_.mobileCount();
@@ -231,37 +160,20 @@ SweepCount MonteCarlo::runTrials(Random& shared_random, double step, double temp
   bool rebuild_due = lists && listsStale();
   // 53-bit uniform × n keeps the choice unbiased to far below anything measurable.
   // The product is non-negative, so truncation is the floor (and cheaper without SSE4.1).
-  const auto toMobile = [&](double u) { return static_cast<std::size_t>(u * n_mobile_real); };
-
-  // Loads a guessed sphere's position and list offset (and reference position, read when a move
-  // is accepted): kFar trials ahead; its list's first entries kNear trials ahead, once the offset is in.
-  const auto loadFar = [&](std::size_t m) {
-    prefetchSpan(&packing_.position(static_cast<int>(m)), sizeof(Vec3));
-    __builtin_prefetch(first_.data() + m);
-    prefetchSpan(&reference_[m], sizeof(Vec3));
-  };
-  constexpr std::size_t kListBytesAhead = 64;  // most scans end in the first 8 entries
-  TrialScout<decltype(random)> scout(random, n_mobile, thermal);
-
-  std::size_t mobile = toMobile(random.uniform());
-  if constexpr (kLookAhead) scout.restart(0, loadFar);
+  const auto drawMobile = [&] { return static_cast<std::size_t>(random.uniform() * n_mobile_real); };
+  std::size_t mobile = drawMobile();
   for (std::size_t trial = 0; trial < n_mobile; ++trial) {
     if (rebuild_due) {
       buildNeighbours(step);
       cut2 = cutFor(max_displacement_);
       rebuild_due = listsStale();
     }
-    if constexpr (kLookAhead) {
-      if (!scout.onTrack(trial)) scout.restart(trial, loadFar);
-      scout.guessUpTo(trial + scout.kFar, loadFar);
-      if (trial + scout.kNear < n_mobile)
-        prefetchSpan(neighbours_.data() + first_[scout.mobileOf(trial + scout.kNear)], kListBytesAhead);
-    }
     const std::size_t self_mobile = mobile;
     const int self = static_cast<int>(self_mobile);
     const Vec3& old = packing_.position(self);
     // Drawn z, y, x: the order GCC gave the constructor's arguments when this was one expression
-    // (unspecified in C++), kept so that every earlier run's trajectory stays the same.
+    // (an order C++ leaves unspecified), kept so that every earlier run's trajectory stays the same
+    // and the stream no longer depends on the compiler.
     const double dz = (random.uniform() - 0.5) * width;
     const double dy = (random.uniform() - 0.5) * width;
     const double dx = (random.uniform() - 0.5) * width;
@@ -272,12 +184,12 @@ SweepCount MonteCarlo::runTrials(Random& shared_random, double step, double temp
     // The Metropolis test is cheaper than the overlap test, so it goes first; it draws a
     // number only for uphill moves, which keeps the stream a function of the state alone.
     if (allowed && thermal && d.z() > 0) allowed = metropolisAccepts(random.uniform(), d.z() / (temperature * sigma_));
+    // This trial's numbers are all drawn, so the next trial's sphere is known: start loading
+    // its list and position now, while this overlap test runs (random picks miss the cache).
     if (trial + 1 < n_mobile) {
-      mobile = toMobile(random.uniform());
-      if constexpr (!kLookAhead) {  // known now: start loading it while this trial's overlap test runs
-        __builtin_prefetch(&packing_.position(static_cast<int>(mobile)));
-        if (lists) __builtin_prefetch(neighbours_.data() + first_[mobile]);
-      }
+      mobile = drawMobile();
+      __builtin_prefetch(&packing_.position(static_cast<int>(mobile)));
+      if (lists) __builtin_prefetch(neighbours_.data() + first_[mobile]);
     }
     if (!allowed) continue;
     if (lists ? overlapsNeighbour(self_mobile, p, cut2) : overlaps(self, p)) continue;
@@ -301,19 +213,15 @@ SweepCount MonteCarlo::runTrials(Random& shared_random, double step, double temp
       rebuild_due = listsStale();
     }
   }
-  if constexpr (kLookAhead)
-    shared_random = random.state();
-  else
-    shared_random = random;
+  shared_random = random;
   return count;
 }
 
 CompressionReport MonteCarlo::compress(Random& random, const MonteCarloOptions& options, double step) {
   CompressionReport report;
   step = std::clamp(step, options.min_step, options.max_step);
-  const bool look_ahead = packing_.mobileCount() >= options.look_ahead_from;
   for (int s = 0; s < options.sweeps; ++s) {
-    const SweepCount c = runSweep(random, step, options.temperature, NeighbourSource::VerletLists, look_ahead);
+    const SweepCount c = runSweep(random, step, options.temperature, NeighbourSource::VerletLists);
     report.moves.trials += c.trials;
     report.moves.accepted += c.accepted;
     report.last_acceptance = c.acceptance();

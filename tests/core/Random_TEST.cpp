@@ -2,7 +2,6 @@
 // builds or platforms (a changed stream silently makes every published seed a new run).
 #include <cstdint>
 #include <set>
-#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -43,35 +42,4 @@ TEST(Random, StreamIsPinnedBitForBit) {
   EXPECT_EQ(r.bits(), kPinnedFirst);
   EXPECT_EQ(r.bits(), kPinnedSecond);
   EXPECT_EQ(deriveSeed(1, 16), kPinnedDerived);
-}
-
-TEST(RandomAhead, GivesTheGeneratorsNumbersInOrderAndPeeksTheComingOnes) {
-  Random plain(7), shuffle(8);
-  RandomAhead ahead(Random(7));
-  std::vector<double> expected;
-  for (int i = 0; i < 2000; ++i) expected.push_back(plain.uniform());
-  for (std::size_t i = 0; i < expected.size(); ++i) {
-    // A peek at a random depth below one chunk sees the number a later call takes.
-    const auto depth = static_cast<std::size_t>(shuffle.uniform() * (RandomAhead::kChunk - 1));
-    if (i + depth < expected.size()) {
-      ASSERT_EQ(ahead.peek(depth), expected[i + depth]) << "peek " << depth << " at " << i;
-    }
-    ASSERT_EQ(ahead.uniform(), expected[i]) << "number " << i;
-    ASSERT_EQ(ahead.taken(), i + 1);
-  }
-}
-
-TEST(RandomAhead, StateIsTheGeneratorAfterTheNumbersTaken) {
-  // Across chunk boundaries, where the drawn-ahead numbers must be wound back.
-  for (std::size_t taken : {0, 1, 2, 63, 64, 65, 127, 128, 129, 1000}) {
-    Random plain(11);
-    RandomAhead ahead(plain);
-    for (std::size_t i = 0; i < taken; ++i) {
-      ahead.peek(RandomAhead::kChunk - 1);  // draws as far ahead as a caller can
-      ahead.uniform();
-      plain.uniform();
-    }
-    Random wound = ahead.state();
-    for (int k = 0; k < 5; ++k) ASSERT_EQ(wound.bits(), plain.bits()) << "after " << taken << " numbers";
-  }
 }

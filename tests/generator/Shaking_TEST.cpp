@@ -439,36 +439,6 @@ TEST(MonteCarlo, VerletListScanDecidesExactlyAsTheCellList) {
   EXPECT_EQ(ra.bits(), rb.bits()) << "both drew the same numbers";
 }
 
-TEST(MonteCarlo, LookAheadChangesNoMove) {
-  // Guessing the coming trials' spheres from the stream (the compression of large packings) must
-  // leave every move and the generator's final state as drawing on demand does: a guess that
-  // steered a trial, or a stream not wound back, would show here. Uphill and downhill trials,
-  // step adaptation and list rebuilds all occur.
-  SequentialParameters sp;
-  sp.n = 300;
-  sp.box = {5.0, 5.0};
-  sp.seed = 9;
-  DepositResult deposit = runSequentialDeposit(sp);
-  CellList cells_seed = cellsOf(deposit.packing);
-  expand(deposit.packing, cells_seed, 0.2, expansionOrigin(deposit.packing));
-  Packing guessed = deposit.packing, plain = deposit.packing;
-  CellList cells_a = cells_seed, cells_b = cells_seed;
-  MonteCarlo a(guessed, cells_a), b(plain, cells_b);
-  MonteCarloOptions with, without;
-  with.sweeps = without.sweeps = 80;
-  with.look_ahead_from = 0;
-  without.look_ahead_from = std::numeric_limits<std::size_t>::max();
-  Random ra(31), rb(31);
-  const CompressionReport ca = a.compress(ra, with, 0.05), cb = b.compress(rb, without, 0.05);
-  EXPECT_EQ(ca.moves.trials, cb.moves.trials);
-  EXPECT_EQ(ca.moves.accepted, cb.moves.accepted);
-  EXPECT_EQ(ca.final_step, cb.final_step);
-  EXPECT_GT(ca.moves.accepted, ca.moves.trials / 10) << "the test needs accepted moves";
-  for (std::size_t i = 0; i < deposit.packing.mobileCount(); ++i)
-    ASSERT_EQ(guessed.position(static_cast<int>(i)), plain.position(static_cast<int>(i))) << "sphere " << i;
-  EXPECT_EQ(ra.bits(), rb.bits()) << "both must leave the generator where drawing on demand does";
-}
-
 TEST(MonteCarlo, MetropolisDecisionIsExactlyTheExpComparison) {
   // Grid over the compression's range and far beyond, plus u at and one ulp around exp(−x),
   // where a shortcut with a wrong bound or margin would disagree.

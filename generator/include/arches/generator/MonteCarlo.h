@@ -23,10 +23,6 @@ struct MonteCarloOptions {
   double initial_step = 0.05;      // half-width of the cubic trial displacement (σ)
   double min_step = 1e-5;          // bounds of the adapted step (σ)
   double max_step = 0.5;
-  // From this many mobile spheres on, the compression guesses its coming trials' spheres from the
-  // random stream to load their data early (their lists no longer fit in a core's cache). Speed
-  // only: the moves are the same either way.
-  std::size_t look_ahead_from = 8000;
 };
 
 struct SweepCount {
@@ -81,11 +77,7 @@ class MonteCarlo {
   // With the Verlet lists, accepted moves are deferred in the cell list as above; with the cell
   // list alone (sweep()), each accepted move updates it at once.
   enum class NeighbourSource { VerletLists, Cells };
-  SweepCount runSweep(Random& random, double step, double temperature, NeighbourSource source, bool look_ahead);
-  // runSweep's loop; kLookAhead guesses the coming trials' spheres from the random stream to load
-  // their data early, for packings whose lists do not fit in a core's cache.
-  template <bool kLookAhead>
-  SweepCount runTrials(Random& random, double step, double temperature, NeighbourSource source);
+  SweepCount runSweep(Random& random, double step, double temperature, NeighbourSource source);
   void syncCells();
 
   Packing& packing_;
