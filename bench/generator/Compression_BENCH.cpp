@@ -1,15 +1,15 @@
-// The Monte Carlo compression alone, its spheres stored in id order or along the Morton curve, on
-// one shaken, expanded and partly compressed bed per N (a preset's run after two cycles, box
+// The Monte Carlo compression alone, its arrays in huge pages or in 4 KiB pages, on one shaken,
+// expanded and partly compressed bed per N (a preset's run after two cycles, box
 // widened as √N as in bench_shaking, then a third of the compression's sweeps). Every
 // iteration compresses a copy of the same bed from the same seed, so both settings do exactly the
 // same moves and only their speed differs; interleave the repetitions so drift cancels:
 //   bench_compression --benchmark_filter='Compression/100000/' --benchmark_repetitions=6
 //       --benchmark_enable_random_interleaving=true --benchmark_report_aggregates_only=true
 // (one command line).
-// The second argument is 1 for the Morton order, 0 for id order (MonteCarloOptions::spatial_order_from).
+// The second argument is 1 to offer the compression's arrays for huge pages (the default of the
+// generator), 0 not to (arches::large_pages_advised).
 #include <cmath>
 #include <cstdint>
-#include <limits>
 #include <map>
 #include <memory>
 
@@ -65,7 +65,7 @@ void Compression(benchmark::State& state) {
   const Bed& bed = bedOf(static_cast<std::size_t>(state.range(0)));
   arches::generator::MonteCarloOptions options = bed.params.compression;
   options.sweeps = 20;
-  options.spatial_order_from = state.range(1) ? 0 : std::numeric_limits<std::size_t>::max();
+  arches::large_pages_advised = state.range(1) != 0;
   std::size_t trials = 0;
   for (auto _ : state) {
     state.PauseTiming();

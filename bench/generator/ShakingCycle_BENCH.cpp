@@ -3,8 +3,8 @@
 // process so the peak RSS belongs to that size:
 //   bench_shaking --benchmark_filter='ShakingCycle/2200/'
 // Two cycles run untimed first, so the timed ones start from a shaken (not sequential) packing.
-// ARCHES_BENCH_SPATIAL_ORDER_FROM sets MonteCarloOptions::spatial_order_from (0: always, a huge
-// number: never), to time the compression's memory orders in whole cycles.
+// ARCHES_BENCH_LARGE_PAGES=0 keeps the generator's big arrays out of huge pages
+// (arches::large_pages_advised), to time them in whole cycles.
 #include <cmath>
 #include <cstdlib>
 #include <string>
@@ -13,6 +13,7 @@
 
 #include "PeakMemory.h"
 
+#include "arches/core/LargePageAllocator.h"
 #include "arches/generator/Shaking.h"
 
 namespace {
@@ -25,8 +26,8 @@ void ShakingCycle(benchmark::State& state) {
   const double side = 6.0 * std::sqrt(static_cast<double>(params.initial.n) / 2200.0);
   params.initial.box = arches::PeriodicBox{side, side};
   params.cycles = 1000;
-  if (const char* from = std::getenv("ARCHES_BENCH_SPATIAL_ORDER_FROM"))
-    params.compression.spatial_order_from = std::strtoull(from, nullptr, 10);
+  if (const char* advise = std::getenv("ARCHES_BENCH_LARGE_PAGES"))
+    arches::large_pages_advised = std::string(advise) != "0";
   arches::generator::ShakingRun run(params);
   for (int warm = 0; warm < 2; ++warm) run.runCycle();
   arches::generator::CycleTiming sum;

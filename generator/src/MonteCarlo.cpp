@@ -41,7 +41,7 @@ MonteCarlo::MonteCarlo(Packing& packing, CellList& cells)
     : packing_(packing), cells_(cells), sigma_(packing.sigma()), sigma2_(packing.sigma() * packing.sigma()) {}
 
 bool MonteCarlo::overlaps(int self, const Vec3& p) const {
-  if (deferred_) throw std::logic_error("MonteCarlo::overlaps called while the cell list is being updated");
+  if (cells_stale_) throw std::logic_error("MonteCarlo::overlaps called while the cell list is being updated");
   bool hit = false;
   cells_.forEachNear(p, sigma_, [&](int id) {
     if (hit || id == self) return;
@@ -50,63 +50,15 @@ bool MonteCarlo::overlaps(int self, const Vec3& p) const {
   return hit;
 }
 
-void MonteCarlo::syncDeferred() {
-  if (!deferred_) return;
+void MonteCarlo::syncCells() {
+  if (!cells_stale_) return;
   const std::size_t n_mobile = packing_.mobileCount();
-  for (std::size_t s = 0; s < n_mobile; ++s) {
-    const int id = id_of_slot_[s];
-    packing_.setWrappedPosition(id, slot_position_[s]);
-    cells_.move(id, slot_position_[s]);
-  }
-  deferred_ = false;
-}
-
-namespace {
-
-// Spreads the low 21 bits of v to every third bit, for a 63-bit Morton code.
-std::uint64_t spreadBy3(std::uint64_t v) {
-  v &= 0x1fffff;
-  v = (v | v << 32) & 0x1f00000000ffffULL;
-  v = (v | v << 16) & 0x1f0000ff0000ffULL;
-  v = (v | v << 8) & 0x100f00f00f00f00fULL;
-  v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
-  v = (v | v << 2) & 0x1249249249249249ULL;
-  return v;
-}
-
-}  // namespace
-
-void MonteCarlo::orderSlots(bool spatial) {
-  const std::size_t n_mobile = packing_.mobileCount();
-  id_of_slot_.resize(n_mobile);
-  slot_of_.resize(n_mobile);
-  if (spatial) {
-    // Cells of one diameter along a Z-order curve: the spheres within reach of one another fall
-    // in a few runs of consecutive slots, so a trial's scan touches a few cache lines instead of
-    // one per neighbour (at 10⁵ spheres the positions no longer fit the per-core cache).
-    by_curve_.clear();
-    const auto cell = [&](double x) {
-      return static_cast<std::uint64_t>(std::clamp(std::floor(x / sigma_), 0.0, double{0x1fffff}));
-    };
-    for (std::size_t m = 0; m < n_mobile; ++m) {
-      const Vec3& p = packing_.position(static_cast<int>(m));
-      const std::uint64_t code = spreadBy3(cell(p.x())) | spreadBy3(cell(p.y())) << 1 | spreadBy3(cell(p.z())) << 2;
-      by_curve_.emplace_back(code, static_cast<int>(m));
-    }
-    std::sort(by_curve_.begin(), by_curve_.end());
-    for (std::size_t s = 0; s < n_mobile; ++s) id_of_slot_[s] = by_curve_[s].second;
-  } else {
-    for (std::size_t s = 0; s < n_mobile; ++s) id_of_slot_[s] = static_cast<int>(s);
-  }
-  for (std::size_t s = 0; s < n_mobile; ++s) slot_of_[static_cast<std::size_t>(id_of_slot_[s])] = static_cast<int>(s);
-  slot_position_.resize(packing_.size());
-  for (std::size_t s = 0; s < n_mobile; ++s) slot_position_[s] = packing_.position(id_of_slot_[s]);
-  for (std::size_t b = n_mobile; b < packing_.size(); ++b) slot_position_[b] = packing_.position(static_cast<int>(b));
+  for (std::size_t i = 0; i < n_mobile; ++i) cells_.move(static_cast<int>(i), packing_.position(static_cast<int>(i)));
+  cells_stale_ = false;
 }
 
 void MonteCarlo::buildNeighbours(double step) {
-  syncDeferred();
-  orderSlots(spatial_wanted_);
+  syncCells();
   const std::size_t n_mobile = packing_.mobileCount();
   // The skin keeps rebuilds to one every one or two hundred sweeps at the adapted steps. The
   // scan stops at the contact shell plus twice the largest displacement, so a wider skin costs
@@ -117,11 +69,11 @@ void MonteCarlo::buildNeighbours(double step) {
   first_.assign(n_mobile + 1, 0);
   neighbours_.clear();
   reference_.resize(n_mobile);
-  for (std::size_t s = 0; s < n_mobile; ++s) {
-    const int id = id_of_slot_[s];
+  for (std::size_t m = 0; m < n_mobile; ++m) {
+    const int id = static_cast<int>(m);
     const Vec3& p = packing_.position(id);
-    reference_[s] = p;
-    first_[s] = static_cast<std::uint32_t>(neighbours_.size());
+    reference_[m] = p;
+    first_[m] = static_cast<std::uint32_t>(neighbours_.size());
     by_distance_.clear();
     cells_.forEachNear(p, reach, [&](int j) {
       if (j == id) return;
@@ -138,7 +90,7 @@ void MonteCarlo::buildNeighbours(double step) {
       // Rounded down to a float, so the stored distance never exceeds the true one.
       float lower = static_cast<float>(d2);
       if (static_cast<double>(lower) > d2) lower = std::nextafter(lower, 0.0f);
-      neighbours_.push_back({packing_.isMobile(j) ? slot_of_[static_cast<std::size_t>(j)] : j, lower});
+      neighbours_.push_back({j, lower});
     }
     neighbours_.push_back({-1, std::numeric_limits<float>::infinity()});  // ends every scan
   }
@@ -151,15 +103,15 @@ void MonteCarlo::buildNeighbours(double step) {
   built_ = true;
 }
 
-inline bool MonteCarlo::overlapsNeighbour(std::size_t slot, const Vec3& p, float cut2) const {
+inline bool MonteCarlo::overlapsNeighbour(std::size_t m, const Vec3& p, float cut2) const {
   // Stored positions are wrapped into the box and p is within a step of one, so every
   // separation lies within (−1.5 L, 1.5 L), as squaredSeparationNear needs.
   const PeriodicXY period(packing_.box());
   // The list ends in a sentinel whose reference distance is infinite, so the reach test alone
   // ends the scan: the list is sorted by reference distance, and from there on nothing can be
   // reached.
-  for (const Neighbour* k = neighbours_.data() + first_[slot]; k->reference_distance2 < cut2; ++k)
-    if (squaredSeparationNear(slot_position_[static_cast<std::size_t>(k->slot)], p, period) < sigma2_) return true;
+  for (const Neighbour* k = neighbours_.data() + first_[m]; k->reference_distance2 < cut2; ++k)
+    if (squaredSeparationNear(packing_.position(k->id), p, period) < sigma2_) return true;
   return false;
 }
 
@@ -167,7 +119,7 @@ SweepCount MonteCarlo::sweep(Random& random, double step, double temperature) {
   // A lone sweep (the cycle's randomisation, at a step several times the compression's) is
   // cheaper on the cell list than building Verlet lists with a skin for that step, which the
   // compression would then carry for hundreds of sweeps; the decisions are the same.
-  syncDeferred();
+  syncCells();
   const SweepCount count = runSweep(random, step, temperature, NeighbourSource::Cells);
   if (count.accepted > 0) built_ = false;  // the lists no longer know where the spheres are
   return count;
@@ -216,10 +168,9 @@ SweepCount MonteCarlo::runSweep(Random& shared_random, double step, double tempe
       cut2 = cutFor(max_displacement_);
       rebuild_due = listsStale();
     }
-    // The sphere is drawn by id in either memory order; the lists and positions are by slot.
-    const int self = static_cast<int>(mobile);
-    const std::size_t self_slot = lists ? static_cast<std::size_t>(slot_of_[mobile]) : mobile;
-    const Vec3& old = lists ? slot_position_[self_slot] : packing_.position(self);
+    const std::size_t self_mobile = mobile;
+    const int self = static_cast<int>(self_mobile);
+    const Vec3& old = packing_.position(self);
     // Drawn z, y, x: the order GCC gave the constructor's arguments when this was one expression
     // (an order C++ leaves unspecified), kept so that every earlier run's trajectory stays the same
     // and the stream no longer depends on the compiler.
@@ -237,27 +188,21 @@ SweepCount MonteCarlo::runSweep(Random& shared_random, double step, double tempe
     // its list and position now, while this overlap test runs (random picks miss the cache).
     if (trial + 1 < n_mobile) {
       mobile = drawMobile();
-      if (lists) {
-        const auto next = static_cast<std::size_t>(slot_of_[mobile]);
-        __builtin_prefetch(&slot_position_[next]);
-        __builtin_prefetch(neighbours_.data() + first_[next]);
-      } else {
-        __builtin_prefetch(&packing_.position(static_cast<int>(mobile)));
-      }
+      __builtin_prefetch(&packing_.position(static_cast<int>(mobile)));
+      if (lists) __builtin_prefetch(neighbours_.data() + first_[mobile]);
     }
     if (!allowed) continue;
-    if (lists ? overlapsNeighbour(self_slot, p, cut2) : overlaps(self, p)) continue;
+    if (lists ? overlapsNeighbour(self_mobile, p, cut2) : overlaps(self, p)) continue;
     p.x() = PeriodicBox::wrapCoordinateNear(p.x(), lx);
     p.y() = PeriodicBox::wrapCoordinateNear(p.y(), ly);
+    packing_.setWrappedPosition(self, p);
     ++count.accepted;
     if (!lists) {
-      packing_.setWrappedPosition(self, p);
       cells_.move(self, p);
       continue;
     }
-    slot_position_[self_slot] = p;
-    deferred_ = true;  // the packing and the cell list are brought up to date before anything reads them
-    const Vec3& reference = reference_[self_slot];
+    cells_stale_ = true;  // the cell list is brought up to date before anything reads it
+    const Vec3& reference = reference_[self_mobile];
     const double mx = oneBoxImage(p.x() - reference.x(), lx, hx), my = oneBoxImage(p.y() - reference.y(), ly, hy);
     const double mz = p.z() - reference.z();
     const double moved2 = mx * mx + my * my + mz * mz;
@@ -275,9 +220,6 @@ SweepCount MonteCarlo::runSweep(Random& shared_random, double step, double tempe
 CompressionReport MonteCarlo::compress(Random& random, const MonteCarloOptions& options, double step) {
   CompressionReport report;
   step = std::clamp(step, options.min_step, options.max_step);
-  const bool spatial = packing_.mobileCount() >= options.spatial_order_from;
-  if (spatial != spatial_wanted_) built_ = false;  // the lists' slots follow the other order
-  spatial_wanted_ = spatial;
   for (int s = 0; s < options.sweeps; ++s) {
     const SweepCount c = runSweep(random, step, options.temperature, NeighbourSource::VerletLists);
     report.moves.trials += c.trials;
@@ -289,7 +231,7 @@ CompressionReport MonteCarlo::compress(Random& random, const MonteCarloOptions& 
       step = std::clamp(step * ratio, options.min_step, options.max_step);
     }
   }
-  syncDeferred();
+  syncCells();
   report.final_step = step;
   return report;
 }

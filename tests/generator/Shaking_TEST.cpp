@@ -439,47 +439,6 @@ TEST(MonteCarlo, VerletListScanDecidesExactlyAsTheCellList) {
   EXPECT_EQ(ra.bits(), rb.bits()) << "both drew the same numbers";
 }
 
-TEST(MonteCarlo, SpatialOrderChangesNoMove) {
-  // Storing the spheres along the Morton curve (the compression of large packings) must leave
-  // every move and the generator's final state as id order does: a slot read for the wrong sphere,
-  // a neighbour list mapped wrongly or a position not copied back would show here. Uphill and
-  // downhill trials, step adaptation, periodic crossings and list rebuilds (each re-sorting the
-  // slots) all occur.
-  SequentialParameters sp;
-  sp.n = 300;
-  sp.box = {5.0, 5.0};
-  sp.seed = 9;
-  DepositResult deposit = runSequentialDeposit(sp);
-  CellList cells_seed = cellsOf(deposit.packing);
-  expand(deposit.packing, cells_seed, 0.2, expansionOrigin(deposit.packing));
-  Packing curve = deposit.packing, by_id = deposit.packing;
-  CellList cells_a = cells_seed, cells_b = cells_seed;
-  MonteCarlo a(curve, cells_a), b(by_id, cells_b);
-  MonteCarloOptions spatial, plain;
-  spatial.sweeps = plain.sweeps = 80;
-  spatial.spatial_order_from = 0;
-  plain.spatial_order_from = std::numeric_limits<std::size_t>::max();
-  Random ra(31), rb(31);
-  const CompressionReport ca = a.compress(ra, spatial, 0.05), cb = b.compress(rb, plain, 0.05);
-  EXPECT_EQ(ca.moves.trials, cb.moves.trials);
-  EXPECT_EQ(ca.moves.accepted, cb.moves.accepted);
-  EXPECT_EQ(ca.final_step, cb.final_step);
-  EXPECT_GT(ca.moves.accepted, ca.moves.trials / 10) << "the test needs accepted moves";
-  for (std::size_t i = 0; i < deposit.packing.mobileCount(); ++i) {
-    const int id = static_cast<int>(i);
-    ASSERT_EQ(curve.position(id), by_id.position(id)) << "sphere " << i;
-    bool listed_here = false;  // the cell list must hold the copied-back position
-    cells_a.forEachNear(curve.position(id), 1e-9, [&](int j) { listed_here |= j == id; });
-    EXPECT_TRUE(listed_here) << "sphere " << i << " is not in its cell";
-  }
-  EXPECT_EQ(ra.bits(), rb.bits()) << "both must draw the same numbers";
-  // A second compression on the same objects reuses the lists (no rebuild forced): still equal.
-  const CompressionReport da = a.compress(ra, spatial, ca.final_step), db = b.compress(rb, plain, cb.final_step);
-  EXPECT_EQ(da.moves.accepted, db.moves.accepted);
-  for (std::size_t i = 0; i < deposit.packing.mobileCount(); ++i)
-    ASSERT_EQ(curve.position(static_cast<int>(i)), by_id.position(static_cast<int>(i))) << "sphere " << i;
-}
-
 TEST(MonteCarlo, MetropolisDecisionIsExactlyTheExpComparison) {
   // Grid over the compression's range and far beyond, plus u at and one ulp around exp(−x),
   // where a shortcut with a wrong bound or margin would disagree.

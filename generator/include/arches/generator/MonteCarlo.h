@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "arches/core/CellList.h"
+#include "arches/core/LargePageAllocator.h"
 #include "arches/core/Random.h"
 #include "arches/generator/Packing.h"
 
@@ -23,11 +24,6 @@ struct MonteCarloOptions {
   double initial_step = 0.05;      // half-width of the cubic trial displacement (σ)
   double min_step = 1e-5;          // bounds of the adapted step (σ)
   double max_step = 0.5;
-  // From this many mobile spheres on, the compression keeps its working copy of the positions,
-  // its lists and reference positions in the order of a Morton (Z-order) curve through the box, so
-  // a trial's neighbours sit next to it in memory; the moves are the same in either order (the
-  // sphere is still drawn by id). Speed only: docs/shaking.md, "Cost".
-  std::size_t spatial_order_from = 0;
 };
 
 struct SweepCount {
@@ -69,53 +65,45 @@ class MonteCarlo {
   bool overlaps(int self, const Vec3& p) const;
 
  private:
-  // The compression works on slots, not ids: slot s holds mobile sphere ids_of_slot_[s] (slots
-  // 0..N−1, along a Morton curve or in id order) and base sphere s (slots N.. , base ids as they
-  // are). Positions live in slot_position_ during a compression; the packing and the cell list
-  // are brought up to date (syncDeferred) before anything else reads them.
-  void orderSlots(bool spatial);
   // Verlet lists: every sphere within σ + skin of each mobile sphere when the lists were built.
   // A trial at most √3·step from a sphere that moved at most d_i since then can only meet
   // spheres that moved at most d_j, so the lists stay complete while 2·max d + √3·step < skin;
   // the overlap test then gives exactly the cell-list answer, so results do not depend on them.
   void buildNeighbours(double step);
   // Scans the list only up to reference distances below √cut2 (see runSweep).
-  bool overlapsNeighbour(std::size_t slot, const Vec3& p, float cut2) const;
-  // With the Verlet lists, accepted moves change only slot_position_ (a move then costs no cell
-  // lookup and no write to a far-away id); syncDeferred() copies the positions back to the packing
-  // and moves every mobile sphere to its cell before the lists are rebuilt and before sweep() or
-  // compress() return, so callers always see an exact packing and cell list. With the cell list
-  // alone (sweep()), each accepted move updates both at once.
+  bool overlapsNeighbour(std::size_t mobile, const Vec3& p, float cut2) const;
+  // Accepted moves leave the cell list behind (the Verlet lists do not need it, so a move costs
+  // no cell lookup); syncCells() moves every mobile sphere to its cell before the lists are rebuilt
+  // and before sweep() or compress() return, so callers always see an exact cell list.
+  // With the Verlet lists, accepted moves are deferred in the cell list as above; with the cell
+  // list alone (sweep()), each accepted move updates it at once.
   enum class NeighbourSource { VerletLists, Cells };
   SweepCount runSweep(Random& random, double step, double temperature, NeighbourSource source);
-  void syncDeferred();
+  void syncCells();
 
   Packing& packing_;
   CellList& cells_;
   double sigma_;
   double sigma2_;
   // One list entry: 8 bytes, so a list takes few cache lines (trials pick spheres at random,
-  // and the compression's cost is mostly waiting for memory).
+  // and the compression's cost is mostly waiting for memory). The lists, offsets and reference
+  // positions are offered for huge pages: at 10⁵ spheres the lists are ≈ 30 MB, and with 4 KiB
+  // pages a random pick's list read missed the TLB as well as the cache.
   struct Neighbour {
-    int slot;
+    int id;
     float reference_distance2;  // squared distance at the build, rounded down; ascending per list
   };
-  // Neighbours of slot s: neighbours_[first_[s] .. first_[s + 1]), the last a sentinel (slot −1,
+  // Neighbours of mobile m: neighbours_[first_[m] .. first_[m + 1]), the last a sentinel (id −1,
   // infinite distance) that ends every scan.
-  std::vector<std::uint32_t> first_;
-  std::vector<Neighbour> neighbours_;
-  std::vector<int> id_of_slot_;                          // mobile slots only
-  std::vector<int> slot_of_;                             // by mobile id
-  std::vector<Vec3> slot_position_;                      // every sphere, by slot
-  std::vector<Vec3> reference_;                          // mobile positions when the lists were built, by slot
-  std::vector<std::pair<std::uint64_t, int>> by_curve_;  // scratch of orderSlots
-  std::vector<std::pair<double, int>> by_distance_;      // scratch of buildNeighbours
+  LargePageVector<std::uint32_t> first_;
+  LargePageVector<Neighbour> neighbours_;
+  LargePageVector<Vec3> reference_;                  // mobile positions when the lists were built
+  std::vector<std::pair<double, int>> by_distance_;  // scratch of buildNeighbours
   double skin_ = 0;
   double max_displacement_ = 0;   // largest displacement of a mobile sphere since the build
   double max_displacement2_ = 0;  // its square (compared per move without a square root)
-  bool deferred_ = false;         // slot_position_ is ahead of the packing and the cell list
+  bool cells_stale_ = false;
   bool built_ = false;
-  bool spatial_wanted_ = false;  // set by compress() from MonteCarloOptions::spatial_order_from
 };
 
 inline constexpr double kInfiniteTemperature = std::numeric_limits<double>::infinity();

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "arches/core/Ids.h"
+#include "arches/core/LargePageAllocator.h"
 #include "arches/core/PeriodicBox.h"
 
 namespace arches::generator {
@@ -47,7 +48,7 @@ class Packing {
   }
 
   const Vec3& position(int id) const { return positions_[static_cast<std::size_t>(id)]; }
-  const std::vector<Vec3>& positions() const { return positions_; }  // by id
+  const LargePageVector<Vec3>& positions() const { return positions_; }  // by id
 
   // Appends a base sphere (wrapped into the box); returns its id, N + (base spheres before it).
   int addBase(const Vec3& p);
@@ -60,7 +61,8 @@ class Packing {
   PeriodicBox box_;
   double sigma_;
   std::size_t n_mobile_;
-  std::vector<Vec3> positions_;  // mobile spheres 0 .. N-1, then base spheres
+  LargePageVector<Vec3>
+      positions_;  // mobile spheres 0 .. N-1, then base spheres; huge pages as the compression's lists
 };
 
 }  // namespace arches::generator
