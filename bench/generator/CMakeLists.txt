@@ -5,10 +5,6 @@ target_link_libraries(bench_generator PRIVATE arches_generator benchmark::benchm
 add_executable(bench_shaking ShakingCycle_BENCH.cpp)
 target_link_libraries(bench_shaking PRIVATE arches_generator benchmark::benchmark arches_bench_common arches_warnings)
 
-# The Monte Carlo compression alone, id and Morton memory order (docs/shaking.md, "Cost").
-add_executable(bench_compression Compression_BENCH.cpp)
-target_link_libraries(bench_compression PRIVATE arches_generator benchmark::benchmark arches_warnings)
-
 # CPU per drop-and-roll turn and per cycle at N = 2200 for each preset (docs/shaking.md, "Cost").
 add_executable(bench_drop_and_roll DropAndRollTurn_BENCH.cpp)
 target_link_libraries(bench_drop_and_roll PRIVATE arches_generator benchmark::benchmark arches_bench_common arches_warnings)

@@ -3,8 +3,6 @@
 // process so the peak RSS belongs to that size:
 //   bench_shaking --benchmark_filter='ShakingCycle/2200/'
 // Two cycles run untimed first, so the timed ones start from a shaken (not sequential) packing.
-// ARCHES_BENCH_LARGE_PAGES=0 keeps the generator's big arrays out of huge pages
-// (arches::large_pages_advised), to time them in whole cycles.
 #include <cmath>
 #include <cstdlib>
 #include <string>
@@ -13,7 +11,6 @@
 
 #include "PeakMemory.h"
 
-#include "arches/core/LargePageAllocator.h"
 #include "arches/generator/Shaking.h"
 
 namespace {
@@ -26,8 +23,6 @@ void ShakingCycle(benchmark::State& state) {
   const double side = 6.0 * std::sqrt(static_cast<double>(params.initial.n) / 2200.0);
   params.initial.box = arches::PeriodicBox{side, side};
   params.cycles = 1000;
-  if (const char* advise = std::getenv("ARCHES_BENCH_LARGE_PAGES"))
-    arches::large_pages_advised = std::string(advise) != "0";
   arches::generator::ShakingRun run(params);
   for (int warm = 0; warm < 2; ++warm) run.runCycle();
   arches::generator::CycleTiming sum;

@@ -245,7 +245,7 @@ ShakingState ShakingRun::state() const {
   s.box = packing_.box();
   s.sigma = packing_.sigma();
   s.n_mobile = packing_.mobileCount();
-  s.positions.assign(packing_.positions().begin(), packing_.positions().end());
+  s.positions = packing_.positions();
   s.supports = supports_;
   return s;
 }

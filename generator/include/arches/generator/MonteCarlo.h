@@ -10,7 +10,6 @@
 #include <vector>
 
 #include "arches/core/CellList.h"
-#include "arches/core/LargePageAllocator.h"
 #include "arches/core/Random.h"
 #include "arches/generator/Packing.h"
 
@@ -86,18 +85,16 @@ class MonteCarlo {
   double sigma_;
   double sigma2_;
   // One list entry: 8 bytes, so a list takes few cache lines (trials pick spheres at random,
-  // and the compression's cost is mostly waiting for memory). The lists, offsets and reference
-  // positions are offered for huge pages: at 10⁵ spheres the lists are ≈ 30 MB, and with 4 KiB
-  // pages a random pick's list read missed the TLB as well as the cache.
+  // and the compression's cost is mostly waiting for memory).
   struct Neighbour {
     int id;
     float reference_distance2;  // squared distance at the build, rounded down; ascending per list
   };
   // Neighbours of mobile m: neighbours_[first_[m] .. first_[m + 1]), the last a sentinel (id −1,
   // infinite distance) that ends every scan.
-  LargePageVector<std::uint32_t> first_;
-  LargePageVector<Neighbour> neighbours_;
-  LargePageVector<Vec3> reference_;                  // mobile positions when the lists were built
+  std::vector<std::uint32_t> first_;
+  std::vector<Neighbour> neighbours_;
+  std::vector<Vec3> reference_;                      // mobile positions when the lists were built
   std::vector<std::pair<double, int>> by_distance_;  // scratch of buildNeighbours
   double skin_ = 0;
   double max_displacement_ = 0;   // largest displacement of a mobile sphere since the build

@@ -12,7 +12,6 @@
 #include <vector>
 
 #include "arches/core/Ids.h"
-#include "arches/core/LargePageAllocator.h"
 #include "arches/core/PeriodicBox.h"
 
 namespace arches::generator {
@@ -48,7 +47,7 @@ class Packing {
   }
 
   const Vec3& position(int id) const { return positions_[static_cast<std::size_t>(id)]; }
-  const LargePageVector<Vec3>& positions() const { return positions_; }  // by id
+  const std::vector<Vec3>& positions() const { return positions_; }  // by id
 
   // Appends a base sphere (wrapped into the box); returns its id, N + (base spheres before it).
   int addBase(const Vec3& p);
@@ -61,8 +60,7 @@ class Packing {
   PeriodicBox box_;
   double sigma_;
   std::size_t n_mobile_;
-  LargePageVector<Vec3>
-      positions_;  // mobile spheres 0 .. N-1, then base spheres; huge pages as the compression's lists
+  std::vector<Vec3> positions_;  // mobile spheres 0 .. N-1, then base spheres
 };
 
 }  // namespace arches::generator
