@@ -3,6 +3,7 @@
 // process so the peak RSS belongs to that size:
 //   bench_shaking --benchmark_filter='ShakingCycle/2200/'
 // Two cycles run untimed first, so the timed ones start from a shaken (not sequential) packing.
+// ARCHES_BENCH_CURVE_SWEEPS=1 turns on MonteCarloOptions::curve_sweeps (--mc-curve-sweeps).
 #include <cmath>
 #include <cstdlib>
 #include <string>
@@ -23,6 +24,8 @@ void ShakingCycle(benchmark::State& state) {
   const double side = 6.0 * std::sqrt(static_cast<double>(params.initial.n) / 2200.0);
   params.initial.box = arches::PeriodicBox{side, side};
   params.cycles = 1000;
+  if (const char* curve = std::getenv("ARCHES_BENCH_CURVE_SWEEPS"))
+    params.compression.curve_sweeps = std::string(curve) == "1";
   arches::generator::ShakingRun run(params);
   for (int warm = 0; warm < 2; ++warm) run.runCycle();
   arches::generator::CycleTiming sum;

@@ -57,6 +57,36 @@ void MonteCarlo::syncCells() {
   cells_stale_ = false;
 }
 
+namespace {
+
+std::uint64_t spreadBy3(std::uint64_t v) {
+  v &= 0x1fffff;
+  v = (v | v << 32) & 0x1f00000000ffffULL;
+  v = (v | v << 16) & 0x1f0000ff0000ffULL;
+  v = (v | v << 8) & 0x100f00f00f00f00fULL;
+  v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+  v = (v | v << 2) & 0x1249249249249249ULL;
+  return v;
+}
+
+}  // namespace
+
+void MonteCarlo::orderVisits() {
+  const std::size_t n_mobile = packing_.mobileCount();
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> by_code(n_mobile);
+  const auto cell = [&](double x) {
+    return static_cast<std::uint64_t>(std::clamp(std::floor(x / sigma_), 0.0, double{0x1fffff}));
+  };
+  for (std::size_t m = 0; m < n_mobile; ++m) {
+    const Vec3& p = packing_.position(static_cast<int>(m));
+    by_code[m] = {spreadBy3(cell(p.x())) | spreadBy3(cell(p.y())) << 1 | spreadBy3(cell(p.z())) << 2,
+                  static_cast<std::uint32_t>(m)};
+  }
+  std::sort(by_code.begin(), by_code.end());
+  visit_order_.resize(n_mobile);
+  for (std::size_t k = 0; k < n_mobile; ++k) visit_order_[k] = by_code[k].second;
+}
+
 void MonteCarlo::buildNeighbours(double step) {
   syncCells();
   const std::size_t n_mobile = packing_.mobileCount();
@@ -160,8 +190,9 @@ SweepCount MonteCarlo::runSweep(Random& shared_random, double step, double tempe
   bool rebuild_due = lists && listsStale();
   // 53-bit uniform × n keeps the choice unbiased to far below anything measurable.
   // The product is non-negative, so truncation is the floor (and cheaper without SSE4.1).
+  const bool curve = lists && curve_sweeps_;
   const auto drawMobile = [&] { return static_cast<std::size_t>(random.uniform() * n_mobile_real); };
-  std::size_t mobile = drawMobile();
+  std::size_t mobile = curve ? visit_order_[0] : drawMobile();
   for (std::size_t trial = 0; trial < n_mobile; ++trial) {
     if (rebuild_due) {
       buildNeighbours(step);
@@ -187,7 +218,7 @@ SweepCount MonteCarlo::runSweep(Random& shared_random, double step, double tempe
     // This trial's numbers are all drawn, so the next trial's sphere is known: start loading
     // its list and position now, while this overlap test runs (random picks miss the cache).
     if (trial + 1 < n_mobile) {
-      mobile = drawMobile();
+      mobile = curve ? visit_order_[trial + 1] : drawMobile();
       __builtin_prefetch(&packing_.position(static_cast<int>(mobile)));
       if (lists) __builtin_prefetch(neighbours_.data() + first_[mobile]);
     }
@@ -220,6 +251,8 @@ SweepCount MonteCarlo::runSweep(Random& shared_random, double step, double tempe
 CompressionReport MonteCarlo::compress(Random& random, const MonteCarloOptions& options, double step) {
   CompressionReport report;
   step = std::clamp(step, options.min_step, options.max_step);
+  curve_sweeps_ = options.curve_sweeps;
+  if (curve_sweeps_) orderVisits();
   for (int s = 0; s < options.sweeps; ++s) {
     const SweepCount c = runSweep(random, step, options.temperature, NeighbourSource::VerletLists);
     report.moves.trials += c.trials;

@@ -439,6 +439,89 @@ TEST(MonteCarlo, VerletListScanDecidesExactlyAsTheCellList) {
   EXPECT_EQ(ra.bits(), rb.bits()) << "both drew the same numbers";
 }
 
+namespace {
+
+// Mobile spheres that moved in one compression sweep at a step too small to reach most neighbours
+// and a temperature too high to refuse, so that nearly every visit is an accepted move.
+std::size_t movedInOneSweep(bool curve_sweeps, std::size_t& moved_too_far) {
+  SequentialParameters sp;
+  sp.n = 300;
+  sp.box = {5.0, 5.0};
+  sp.seed = 4;
+  DepositResult deposit = runSequentialDeposit(sp);
+  Packing packing = deposit.packing;
+  CellList cells = cellsOf(packing);
+  expand(packing, cells, 0.2, expansionOrigin(packing));
+  const Packing before = packing;
+  MonteCarlo mc(packing, cells);
+  MonteCarloOptions options;
+  options.sweeps = 1;
+  options.adapt_step = false;
+  options.temperature = 1e9;
+  options.min_step = options.initial_step = 1e-4;
+  options.curve_sweeps = curve_sweeps;
+  Random random(3);
+  const CompressionReport r = mc.compress(random, options, options.initial_step);
+  EXPECT_EQ(r.moves.trials, packing.mobileCount());
+  std::size_t moved = 0;
+  moved_too_far = 0;
+  for (std::size_t i = 0; i < packing.mobileCount(); ++i) {
+    const int id = static_cast<int>(i);
+    const Vec3 d = packing.box().minimumImage(packing.position(id) - before.position(id));
+    moved += d.squaredNorm() > 0;
+    // One move shifts each coordinate by at most the step; two would usually shift one further.
+    moved_too_far += d.cwiseAbs().maxCoeff() > 1e-4 * (1 + 1e-9);
+  }
+  return moved;
+}
+
+}  // namespace
+
+TEST(MonteCarlo, CurveSweepsVisitEverySphereOnce) {
+  std::size_t too_far = 0;
+  const std::size_t n = 300;
+  // A few visits are still refused (spheres resting on the floor or on a neighbour, moved into it).
+  EXPECT_GE(movedInOneSweep(true, too_far), n * 95 / 100) << "a curve sweep visits every mobile sphere";
+  EXPECT_EQ(too_far, 0u) << "and none twice";
+  // The check can tell the two apart: N uniform picks leave about a third of the spheres unvisited.
+  const std::size_t random_moved = movedInOneSweep(false, too_far);
+  EXPECT_LT(random_moved, n * 3 / 4);
+  EXPECT_GT(too_far, 0u) << "uniform picks visit some spheres twice";
+}
+
+TEST(MonteCarlo, CurveSweepsCompactWithoutOverlap) {
+  SequentialParameters sp;
+  sp.n = 200;
+  sp.box = {4.0, 4.0};
+  sp.seed = 9;
+  DepositResult deposit = runSequentialDeposit(sp);
+  Packing& packing = deposit.packing;
+  CellList cells = cellsOf(packing);
+  expand(packing, cells, 0.3, expansionOrigin(packing));
+  const double expanded = potentialEnergy(packing);
+  MonteCarlo mc(packing, cells);
+  Random random(12);
+  MonteCarloOptions options;
+  options.sweeps = 80;
+  options.initial_step = 0.4;
+  options.curve_sweeps = true;
+  const CompressionReport r = mc.compress(random, options, options.initial_step);
+  EXPECT_NEAR(r.last_acceptance, 0.4, 0.12);
+  EXPECT_LT(potentialEnergy(packing), expanded) << "gravity at low temperature compacts";
+  for (std::size_t i = 0; i < packing.mobileCount(); ++i) {
+    const int id = static_cast<int>(i);
+    EXPECT_FALSE(mc.overlaps(id, packing.position(id)));
+    EXPECT_GE(packing.position(id).z(), packing.sigma() / 2);
+  }
+}
+
+TEST(MonteCarlo, CurveSweepsAreRecordedOnlyWhenOn) {
+  ShakingParameters p;
+  EXPECT_EQ(describe(p).count("mc_visit_order"), 0u) << "earlier runs' ids and fingerprints stay the same";
+  p.compression.curve_sweeps = true;
+  EXPECT_EQ(describe(p).at("mc_visit_order"), "z-order curve");
+}
+
 TEST(MonteCarlo, MetropolisDecisionIsExactlyTheExpComparison) {
   // Grid over the compression's range and far beyond, plus u at and one ulp around exp(−x),
   // where a shortcut with a wrong bound or margin would disagree.

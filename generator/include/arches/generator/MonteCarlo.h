@@ -23,6 +23,9 @@ struct MonteCarloOptions {
   double initial_step = 0.05;      // half-width of the cubic trial displacement (σ)
   double min_step = 1e-5;          // bounds of the adapted step (σ)
   double max_step = 0.5;
+  // Study: each compression sweep visits every mobile sphere once, in the order of a Z-order curve
+  // through 1σ cells fixed at the start of the compression, instead of N uniform random picks.
+  bool curve_sweeps = false;
 };
 
 struct SweepCount {
@@ -79,6 +82,7 @@ class MonteCarlo {
   enum class NeighbourSource { VerletLists, Cells };
   SweepCount runSweep(Random& random, double step, double temperature, NeighbourSource source);
   void syncCells();
+  void orderVisits();
 
   Packing& packing_;
   CellList& cells_;
@@ -100,6 +104,8 @@ class MonteCarlo {
   double max_displacement_ = 0;   // largest displacement of a mobile sphere since the build
   double max_displacement2_ = 0;  // its square (compared per move without a square root)
   bool cells_stale_ = false;
+  bool curve_sweeps_ = false;
+  std::vector<std::uint32_t> visit_order_;  // mobile ids along the curve (curve_sweeps)
   bool built_ = false;
 };
 
