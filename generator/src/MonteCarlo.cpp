@@ -59,6 +59,8 @@ void MonteCarlo::syncCells() {
 
 namespace {
 
+// The low 21 bits of v moved to every third bit (bit k to bit 3k), so that interleaving three
+// cell coordinates gives the cell's position along a Z-order (Morton) curve.
 std::uint64_t spreadBy3(std::uint64_t v) {
   v &= 0x1fffff;
   v = (v | v << 32) & 0x1f00000000ffffULL;
@@ -72,6 +74,8 @@ std::uint64_t spreadBy3(std::uint64_t v) {
 }  // namespace
 
 void MonteCarlo::orderVisits() {
+  // Cells of one diameter, taken along the curve: consecutive visits stay in one neighbourhood,
+  // whose positions and lists the caches then hold. Ties (one cell) go by id.
   const std::size_t n_mobile = packing_.mobileCount();
   std::vector<std::pair<std::uint64_t, std::uint32_t>> by_code(n_mobile);
   const auto cell = [&](double x) {
@@ -188,9 +192,10 @@ SweepCount MonteCarlo::runSweep(Random& shared_random, double step, double tempe
   // past the skin; that only changes when a move sets a new largest displacement.
   const auto listsStale = [&] { return !built_ || 2 * max_displacement_ + reach >= skin_; };
   bool rebuild_due = lists && listsStale();
+  // Curve sweeps take the spheres in visit_order_, one each; otherwise each trial draws one.
+  const bool curve = lists && curve_sweeps_;
   // 53-bit uniform × n keeps the choice unbiased to far below anything measurable.
   // The product is non-negative, so truncation is the floor (and cheaper without SSE4.1).
-  const bool curve = lists && curve_sweeps_;
   const auto drawMobile = [&] { return static_cast<std::size_t>(random.uniform() * n_mobile_real); };
   std::size_t mobile = curve ? visit_order_[0] : drawMobile();
   for (std::size_t trial = 0; trial < n_mobile; ++trial) {
