@@ -371,7 +371,11 @@ TEST(ShakingDropAndRoll, EnergyNeverRisesAndEveryTurnLowersItsMover) {
   for (const auto& s : supports) EXPECT_NE(s[0], kUnstableId);
 }
 
-TEST(MonteCarlo, CompressionAdaptsTheStepAndCreatesNoOverlap) {
+namespace {
+
+// An expanded 200-sphere deposit compressed for 80 sweeps from a 0.4σ step: the step adapts to the
+// target, gravity compacts, and no sphere overlaps another or sinks through the floor.
+void expectCompressionCompactsWithoutOverlap(bool curve_sweeps) {
   SequentialParameters sp;
   sp.n = 200;
   sp.box = {4.0, 4.0};
@@ -386,6 +390,7 @@ TEST(MonteCarlo, CompressionAdaptsTheStepAndCreatesNoOverlap) {
   MonteCarloOptions options;
   options.sweeps = 80;
   options.initial_step = 0.4;
+  options.curve_sweeps = curve_sweeps;
   const CompressionReport r = mc.compress(random, options, options.initial_step);
   EXPECT_NEAR(r.last_acceptance, 0.4, 0.12);
   EXPECT_LT(r.final_step, 0.4);
@@ -396,6 +401,10 @@ TEST(MonteCarlo, CompressionAdaptsTheStepAndCreatesNoOverlap) {
     EXPECT_GE(packing.position(id).z(), packing.sigma() / 2);
   }
 }
+
+}  // namespace
+
+TEST(MonteCarlo, CompressionAdaptsTheStepAndCreatesNoOverlap) { expectCompressionCompactsWithoutOverlap(false); }
 
 TEST(MonteCarlo, VerletListScanDecidesExactlyAsTheCellList) {
   // The compression's list scan (sorted lists cut by reach, minimum image by lane masks) must
@@ -489,31 +498,7 @@ TEST(MonteCarlo, CurveSweepsVisitEverySphereOnce) {
   EXPECT_GT(too_far, 0u) << "uniform picks visit some spheres twice";
 }
 
-TEST(MonteCarlo, CurveSweepsCompactWithoutOverlap) {
-  SequentialParameters sp;
-  sp.n = 200;
-  sp.box = {4.0, 4.0};
-  sp.seed = 9;
-  DepositResult deposit = runSequentialDeposit(sp);
-  Packing& packing = deposit.packing;
-  CellList cells = cellsOf(packing);
-  expand(packing, cells, 0.3, expansionOrigin(packing));
-  const double expanded = potentialEnergy(packing);
-  MonteCarlo mc(packing, cells);
-  Random random(12);
-  MonteCarloOptions options;
-  options.sweeps = 80;
-  options.initial_step = 0.4;
-  options.curve_sweeps = true;
-  const CompressionReport r = mc.compress(random, options, options.initial_step);
-  EXPECT_NEAR(r.last_acceptance, 0.4, 0.12);
-  EXPECT_LT(potentialEnergy(packing), expanded) << "gravity at low temperature compacts";
-  for (std::size_t i = 0; i < packing.mobileCount(); ++i) {
-    const int id = static_cast<int>(i);
-    EXPECT_FALSE(mc.overlaps(id, packing.position(id)));
-    EXPECT_GE(packing.position(id).z(), packing.sigma() / 2);
-  }
-}
+TEST(MonteCarlo, CurveSweepsCompactWithoutOverlap) { expectCompressionCompactsWithoutOverlap(true); }
 
 TEST(MonteCarlo, CurveSweepsAreRecordedOnlyWhenOn) {
   ShakingParameters p;
