@@ -33,8 +33,8 @@ void validate(const MonteCarloOptions& o) {
     throw InvalidGeometry("Monte Carlo step bounds [" + std::to_string(o.min_step) + ", " + std::to_string(o.max_step) +
                           "] σ must satisfy 0 < min <= max <= 1");
   if (o.slabs != 0 && (o.slabs < 2 || o.slabs % 2 != 0 || o.slabs > kMaxSlabs))
-    throw InvalidGeometry("Monte Carlo slab count " + std::to_string(o.slabs) + " must be 0 (the whole box) or even, in [2, " +
-                          std::to_string(kMaxSlabs) + "]");
+    throw InvalidGeometry("Monte Carlo slab count " + std::to_string(o.slabs) +
+                          " must be 0 (the whole box) or even, in [2, " + std::to_string(kMaxSlabs) + "]");
   if (o.threads < 1 || o.threads > WorkerTeam::kMaxThreads)
     throw InvalidGeometry("Monte Carlo thread count " + std::to_string(o.threads) + " must lie in [1, " +
                           std::to_string(WorkerTeam::kMaxThreads) + "]");
@@ -311,8 +311,8 @@ bool MonteCarlo::runTrials(TrialStream& stream, double step, double temperature)
     bool allowed = p.z() >= floor_z;
     if constexpr (kSlab) {
       // A move out of the slab is refused (the reverse move would be refused too).
-      const double c = slab.axis == 0 ? PeriodicBox::wrapCoordinateNear(p.x(), lx)
-                                      : PeriodicBox::wrapCoordinateNear(p.y(), ly);
+      const double c =
+          slab.axis == 0 ? PeriodicBox::wrapCoordinateNear(p.x(), lx) : PeriodicBox::wrapCoordinateNear(p.y(), ly);
       allowed = allowed && slab.of(c) == slab.index;
     }
     // The Metropolis test is cheaper than the overlap test, so it goes first; it draws a
@@ -364,7 +364,8 @@ void MonteCarlo::copyOwnPositionsToPacking() {
   for (std::size_t m = 0; m < n_mobile; ++m) packing_.setWrappedPosition(static_cast<int>(m), own_positions_[m].p);
 }
 
-void MonteCarlo::runPhase(std::vector<TrialStream>& streams, double step, double temperature, double slab_width) {
+void MonteCarlo::runPhase(std::vector<TrialStream>& streams, double step, double temperature, double slab_width,
+                          CompressionReport& report) {
   for (;;) {
     if (listsStale(max_displacement_, step)) {
       copyOwnPositionsToPacking();
@@ -381,10 +382,13 @@ void MonteCarlo::runPhase(std::vector<TrialStream>& streams, double step, double
     const bool concurrent = team_ && slab_width > sigma_ + 2 * skin_;
     std::vector<char> completed(streams.size(), 0);
     const auto runOne = [&](std::size_t i) { completed[i] = runTrials<true, true>(streams[i], step, temperature); };
-    if (concurrent)
+    if (concurrent) {
       team_->run(streams.size(), runOne);
-    else
+      ++report.concurrent_phases;
+    } else {
       for (std::size_t i = 0; i < streams.size(); ++i) runOne(i);
+      ++report.serial_phases;
+    }
     bool all = true;
     for (std::size_t i = 0; i < streams.size(); ++i) {
       all = all && completed[i];
@@ -457,7 +461,8 @@ CompressionReport MonteCarlo::compressInSlabs(Random& random, const MonteCarloOp
     slab_start_[static_cast<std::size_t>(k_slabs)] = total;
     forEachChunk([&](std::size_t c) {
       std::size_t* next = chunk_counts.data() + c * static_cast<std::size_t>(k_slabs);
-      for (std::size_t k = chunkBegin(c); k < chunkBegin(c + 1); ++k) slab_members_[next[slab_of_visit[k]]++] = visitAt(k);
+      for (std::size_t k = chunkBegin(c); k < chunkBegin(c + 1); ++k)
+        slab_members_[next[slab_of_visit[k]]++] = visitAt(k);
     });
     SweepCount sweep;
     for (int colour = 0; colour < 2; ++colour) {
@@ -472,7 +477,7 @@ CompressionReport MonteCarlo::compressInSlabs(Random& random, const MonteCarloOp
         t.slab = slab;
         t.slab.index = k;
       }
-      runPhase(streams, step, options.temperature, slab.length / k_slabs);
+      runPhase(streams, step, options.temperature, slab.length / k_slabs, report);
       for (const TrialStream& t : streams) {
         sweep.trials += t.count.trials;
         sweep.accepted += t.count.accepted;

@@ -53,6 +53,8 @@ struct CompressionReport {
   SweepCount moves;       // over all sweeps
   double final_step = 0;  // step after the last adaptation (σ)
   double last_acceptance = 0;
+  // Slabs: phases (one colour of one sweep, between list rebuilds) run on one thread and at once.
+  std::size_t serial_phases = 0, concurrent_phases = 0;
 };
 
 // Throws InvalidGeometry naming the bad value.
@@ -128,7 +130,8 @@ class MonteCarlo {
   bool runTrials(TrialStream& stream, double step, double temperature);
   CompressionReport compressInSlabs(Random& random, const MonteCarloOptions& options, double step);
   // Runs the streams of one colour to the end, rebuilding the lists between rounds as they need.
-  void runPhase(std::vector<TrialStream>& streams, double step, double temperature, double slab_width);
+  void runPhase(std::vector<TrialStream>& streams, double step, double temperature, double slab_width,
+                CompressionReport& report);
   bool listsStale(double max_displacement, double step) const;
 
   Packing& packing_;
@@ -145,8 +148,8 @@ class MonteCarlo {
   // infinite distance) that ends every scan.
   std::vector<std::uint32_t> first_;
   std::vector<Neighbour> neighbours_;
-  std::vector<Vec3> reference_;                      // mobile positions when the lists were built
-  struct BuildChunk {  // scratch of buildNeighbours: one range of spheres' lists
+  std::vector<Vec3> reference_;  // mobile positions when the lists were built
+  struct BuildChunk {            // scratch of buildNeighbours: one range of spheres' lists
     std::vector<Neighbour> neighbours;
     std::vector<std::uint32_t> first;
     std::vector<std::pair<double, int>> by_distance;
@@ -159,7 +162,7 @@ class MonteCarlo {
   bool curve_sweeps_ = false;
   std::vector<std::uint32_t> visit_order_;  // mobile ids along the curve (curve_sweeps)
   bool built_ = false;
-  std::unique_ptr<WorkerTeam> team_;  // slabs with threads > 1
+  std::unique_ptr<WorkerTeam> team_;         // slabs with threads > 1
   std::vector<std::uint32_t> slab_members_;  // scratch of compressInSlabs: mobile ids by slab
   std::vector<std::size_t> slab_start_;
   // Slabs move spheres whose ids interleave in memory: in the packing's array a sphere of one
