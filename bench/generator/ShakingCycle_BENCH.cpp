@@ -5,8 +5,8 @@
 // Two cycles run untimed first, so the timed ones start from a shaken (not sequential) packing.
 // ARCHES_BENCH_CURVE_SWEEPS=1 turns on MonteCarloOptions::curve_sweeps (--mc-curve-sweeps);
 // ARCHES_BENCH_SLABS=K and ARCHES_BENCH_THREADS=T set MonteCarloOptions::slabs and ::threads
-// (--mc-slabs, --mc-threads). The stage times are wall-clock; the benchmark's CPU column is the
-// process's.
+// (--mc-slabs, --mc-threads), ARCHES_BENCH_SWEEPS=S the compression sweeps (--mc-sweeps). The
+// stage times and us_per_sphere_cycle are wall-clock.
 #include <cmath>
 #include <cstdlib>
 #include <string>
@@ -29,6 +29,7 @@ void ShakingCycle(benchmark::State& state) {
   params.cycles = 1000;
   if (const char* curve = std::getenv("ARCHES_BENCH_CURVE_SWEEPS"))
     params.compression.curve_sweeps = std::string(curve) == "1";
+  if (const char* sweeps = std::getenv("ARCHES_BENCH_SWEEPS")) params.compression.sweeps = std::atoi(sweeps);
   if (const char* slabs = std::getenv("ARCHES_BENCH_SLABS")) params.compression.slabs = std::atoi(slabs);
   if (const char* threads = std::getenv("ARCHES_BENCH_THREADS")) params.compression.threads = std::atoi(threads);
   arches::generator::ShakingRun run(params);

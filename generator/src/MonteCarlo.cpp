@@ -111,11 +111,20 @@ void MonteCarlo::buildNeighbours(double step) {
   // so the lists are the same however many build them.
   const std::size_t n_chunks = team_ && n_mobile > 0 ? static_cast<std::size_t>(team_->size()) : 1;
   build_chunks_.resize(n_chunks);
+  // The first range is built in the lists' own storage and the others appended to it, so the
+  // lists are held about once, not twice.
+  neighbours_.swap(build_chunks_[0].neighbours);
+  // Curve sweeps visit the spheres along the curve, so their lists are laid out in that order:
+  // consecutive visits then read consecutive memory. A list is found by first_[id] and ends at
+  // its sentinel, so the layout changes nothing else.
+  const bool along_curve = curve_sweeps_ && visit_order_.size() == n_mobile;
+  const auto sphereAt = [&](std::size_t k) { return along_curve ? visit_order_[k] : k; };
   const auto buildChunk = [&](std::size_t c) {
     BuildChunk& chunk = build_chunks_[c];
     chunk.neighbours.clear();
     chunk.first.clear();
-    for (std::size_t m = n_mobile * c / n_chunks; m < n_mobile * (c + 1) / n_chunks; ++m) {
+    for (std::size_t k = n_mobile * c / n_chunks; k < n_mobile * (c + 1) / n_chunks; ++k) {
+      const std::size_t m = sphereAt(k);
       const int id = static_cast<int>(m);
       const Vec3& p = packing_.position(id);
       reference_[m] = p;
@@ -149,19 +158,20 @@ void MonteCarlo::buildNeighbours(double step) {
   for (const BuildChunk& chunk : build_chunks_) total += chunk.neighbours.size();
   if (total > std::numeric_limits<std::uint32_t>::max())
     throw std::length_error("Monte Carlo: " + std::to_string(total) + " neighbour entries exceed 32-bit offsets");
-  if (n_chunks == 1) {
-    neighbours_.swap(build_chunks_[0].neighbours);
-    first_.swap(build_chunks_[0].first);
-  } else {
-    neighbours_.clear();
-    first_.clear();
-    for (const BuildChunk& chunk : build_chunks_) {
-      const auto shift = static_cast<std::uint32_t>(neighbours_.size());
-      for (const std::uint32_t f : chunk.first) first_.push_back(f + shift);
+  neighbours_.swap(build_chunks_[0].neighbours);
+  first_.resize(n_mobile + 1);
+  std::size_t k = 0;
+  for (std::size_t c = 0; c < n_chunks; ++c) {
+    BuildChunk& chunk = build_chunks_[c];
+    const auto shift = static_cast<std::uint32_t>(c == 0 ? 0 : neighbours_.size());
+    for (const std::uint32_t f : chunk.first) first_[sphereAt(k++)] = f + shift;
+    if (c > 0) {
       neighbours_.insert(neighbours_.end(), chunk.neighbours.begin(), chunk.neighbours.end());
+      chunk.neighbours = {};
+      chunk.first = {};
     }
   }
-  first_.push_back(static_cast<std::uint32_t>(neighbours_.size()));
+  first_[n_mobile] = static_cast<std::uint32_t>(neighbours_.size());
   max_displacement_ = 0;
   max_displacement2_ = 0;
   built_ = true;
@@ -204,9 +214,9 @@ SweepCount MonteCarlo::runSweep(Random& random, double step, double temperature,
   stream.max_displacement = max_displacement_;
   stream.max_displacement2 = max_displacement2_;
   if (lists)
-    runTrials<true, false>(stream, step, temperature);
+    runTrials<true, false, false>(stream, step, temperature);
   else
-    runTrials<false, false>(stream, step, temperature);
+    runTrials<false, false, false>(stream, step, temperature);
   max_displacement_ = stream.max_displacement;
   max_displacement2_ = stream.max_displacement2;
   random = stream.random;
@@ -223,7 +233,7 @@ int MonteCarlo::Slab::of(double coordinate) const {
   return std::min(static_cast<int>(u * per_length), count - 1);
 }
 
-template <bool kLists, bool kSlab>
+template <bool kLists, bool kSlab, bool kOwnCopy>
 bool MonteCarlo::runTrials(TrialStream& stream, double step, double temperature) {
   // A local copy keeps the generator's state in registers across the loop (written back below).
   // So are the counts: a stream's fields may share a cache line with another thread's stream.
@@ -268,7 +278,7 @@ bool MonteCarlo::runTrials(TrialStream& stream, double step, double temperature)
   // The product is non-negative, so truncation is the floor (and cheaper without SSE4.1).
   const auto visitAt = [&](std::size_t k) -> std::size_t { return visits ? visits[k] : k; };
   const auto positionOf = [&](int id) -> const Vec3& {
-    if constexpr (kSlab)
+    if constexpr (kOwnCopy)
       return own_positions_[static_cast<std::size_t>(id)].p;
     else
       return packing_.position(id);
@@ -326,10 +336,10 @@ bool MonteCarlo::runTrials(TrialStream& stream, double step, double temperature)
       if (kLists) __builtin_prefetch(neighbours_.data() + first_[mobile]);
     }
     if (!allowed) continue;
-    if (kLists ? overlapsNeighbour<kSlab>(self_mobile, p, cut2) : overlaps(self, p)) continue;
+    if (kLists ? overlapsNeighbour<kOwnCopy>(self_mobile, p, cut2) : overlaps(self, p)) continue;
     p.x() = PeriodicBox::wrapCoordinateNear(p.x(), lx);
     p.y() = PeriodicBox::wrapCoordinateNear(p.y(), ly);
-    if constexpr (kSlab)
+    if constexpr (kOwnCopy)
       own_positions_[self_mobile].p = p;
     else
       packing_.setWrappedPosition(self, p);
@@ -360,6 +370,7 @@ bool MonteCarlo::runTrials(TrialStream& stream, double step, double temperature)
 }
 
 void MonteCarlo::copyOwnPositionsToPacking() {
+  if (!team_) return;  // one thread moves the packing's own positions
   const std::size_t n_mobile = packing_.mobileCount();
   for (std::size_t m = 0; m < n_mobile; ++m) packing_.setWrappedPosition(static_cast<int>(m), own_positions_[m].p);
 }
@@ -381,7 +392,10 @@ void MonteCarlo::runPhase(std::vector<TrialStream>& streams, double step, double
     // list of it: concurrent slabs then read only what no other one writes.
     const bool concurrent = team_ && slab_width > sigma_ + 2 * skin_;
     std::vector<char> completed(streams.size(), 0);
-    const auto runOne = [&](std::size_t i) { completed[i] = runTrials<true, true>(streams[i], step, temperature); };
+    const auto runOne = [&](std::size_t i) {
+      completed[i] = team_ ? runTrials<true, true, true>(streams[i], step, temperature)
+                           : runTrials<true, true, false>(streams[i], step, temperature);
+    };
     if (concurrent) {
       team_->run(streams.size(), runOne);
       ++report.concurrent_phases;
@@ -414,8 +428,10 @@ CompressionReport MonteCarlo::compressInSlabs(Random& random, const MonteCarloOp
   const std::size_t n_chunks = team_ ? static_cast<std::size_t>(team_->size()) : 1;
   std::vector<std::size_t> chunk_counts(n_chunks * static_cast<std::size_t>(k_slabs));
   std::vector<TrialStream> streams;
-  own_positions_.resize(packing_.size());
-  for (std::size_t i = 0; i < packing_.size(); ++i) own_positions_[i].p = packing_.position(static_cast<int>(i));
+  if (team_) {
+    own_positions_.resize(packing_.size());
+    for (std::size_t i = 0; i < packing_.size(); ++i) own_positions_[i].p = packing_.position(static_cast<int>(i));
+  }
   for (int s = 0; s < options.sweeps; ++s) {
     // The sweep's cut: its axis alternates, its offset and the slabs' streams come from the
     // compression's stream, so the moves do not depend on how many threads run them.
@@ -436,7 +452,7 @@ CompressionReport MonteCarlo::compressInSlabs(Random& random, const MonteCarloOp
     const auto countChunk = [&](std::size_t c) {
       std::size_t* counts = chunk_counts.data() + c * static_cast<std::size_t>(k_slabs);
       for (std::size_t k = chunkBegin(c); k < chunkBegin(c + 1); ++k) {
-        const Vec3& p = own_positions_[visitAt(k)].p;
+        const Vec3& p = team_ ? own_positions_[visitAt(k)].p : packing_.position(static_cast<int>(visitAt(k)));
         const int slab_k = slab.of(slab.axis == 0 ? p.x() : p.y());
         slab_of_visit[k] = static_cast<std::uint16_t>(slab_k);
         ++counts[slab_k];

@@ -55,15 +55,17 @@ void WorkerTeam::waitFor(std::condition_variable& wake, Done done) {
 }
 
 void WorkerTeam::run(std::size_t n, const std::function<void(std::size_t)>& task) {
-  if (helpers_.empty() || n < 2) {
-    for (std::size_t i = 0; i < n; ++i) task(i);
-    return;
-  }
   task_ = &task;
   n_tasks_ = n;
   next_task_.store(0, std::memory_order_relaxed);
-  helpers_done_.store(0, std::memory_order_relaxed);
   failure_ = nullptr;
+  if (helpers_.empty() || n < 2) {
+    work();
+    task_ = nullptr;
+    if (failure_) std::rethrow_exception(failure_);
+    return;
+  }
+  helpers_done_.store(0, std::memory_order_relaxed);
   {
     // Under the lock, so that a helper between its check and its sleep cannot miss the batch.
     const std::lock_guard lock(mutex_);
@@ -97,9 +99,7 @@ void WorkerTeam::helperLoop() {
     seen = batch_.load(std::memory_order_acquire);
     work();
     helpers_done_.fetch_add(1, std::memory_order_acq_rel);
-    {
-      const std::lock_guard lock(mutex_);
-    }
+    { const std::lock_guard lock(mutex_); }
     finished_.notify_one();
   }
 }

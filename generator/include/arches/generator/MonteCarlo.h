@@ -126,7 +126,7 @@ class MonteCarlo {
   // Makes the stream's remaining trials. The whole box (kSlab false) rebuilds the lists when they
   // go stale; a slab cannot (others may be running), so it returns false at that point instead
   // and the caller rebuilds and resumes it. Returns true when every trial is made.
-  template <bool kLists, bool kSlab>
+  template <bool kLists, bool kSlab, bool kOwnCopy>
   bool runTrials(TrialStream& stream, double step, double temperature);
   CompressionReport compressInSlabs(Random& random, const MonteCarloOptions& options, double step);
   // Runs the streams of one colour to the end, rebuilding the lists between rounds as they need.
@@ -167,8 +167,8 @@ class MonteCarlo {
   std::vector<std::size_t> slab_start_;
   // Slabs move spheres whose ids interleave in memory: in the packing's array a sphere of one
   // slab shares a cache line with spheres of another, and two threads writing them took every
-  // gain of the second one. So slabs move a copy with one cache line per sphere, written back to
-  // the packing before each list rebuild and at the end.
+  // gain of the second one. So slabs run by a team move a copy with one cache line per sphere,
+  // written back to the packing before each list rebuild and at the end.
   struct alignas(64) OwnPosition {
     Vec3 p;
   };
