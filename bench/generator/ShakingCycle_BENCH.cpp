@@ -4,9 +4,8 @@
 //   bench_shaking --benchmark_filter='ShakingCycle/2200/'
 // Two cycles run untimed first, so the timed ones start from a shaken (not sequential) packing.
 // ARCHES_BENCH_CURVE_SWEEPS=1 turns on MonteCarloOptions::curve_sweeps (--mc-curve-sweeps);
-// ARCHES_BENCH_SLABS=K and ARCHES_BENCH_THREADS=T set MonteCarloOptions::slabs and ::threads
-// (--mc-slabs, --mc-threads), ARCHES_BENCH_SWEEPS=S the compression sweeps (--mc-sweeps). The
-// stage times and us_per_sphere_cycle are wall-clock.
+// ARCHES_BENCH_SWEEPS=S sets the compression sweeps (--mc-sweeps). The stage times and
+// us_per_sphere_cycle are wall-clock.
 #include <cmath>
 #include <cstdlib>
 #include <string>
@@ -30,8 +29,6 @@ void ShakingCycle(benchmark::State& state) {
   if (const char* curve = std::getenv("ARCHES_BENCH_CURVE_SWEEPS"))
     params.compression.curve_sweeps = std::string(curve) == "1";
   if (const char* sweeps = std::getenv("ARCHES_BENCH_SWEEPS")) params.compression.sweeps = std::atoi(sweeps);
-  if (const char* slabs = std::getenv("ARCHES_BENCH_SLABS")) params.compression.slabs = std::atoi(slabs);
-  if (const char* threads = std::getenv("ARCHES_BENCH_THREADS")) params.compression.threads = std::atoi(threads);
   arches::generator::ShakingRun run(params);
   for (int warm = 0; warm < 2; ++warm) run.runCycle();
   arches::generator::CycleTiming sum;

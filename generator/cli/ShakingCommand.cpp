@@ -76,12 +76,6 @@ CLI::App* addShakingCommand(CLI::App& app, ShakingCommandOptions& c) {
   s->add_flag("--mc-fixed-step", c.fixed_step, "do not adapt the compression step");
   s->add_flag("--mc-curve-sweeps", p.compression.curve_sweeps,
               "study: visit the spheres along a Z-order curve in each compression sweep");
-  s->add_option("--mc-slabs", p.compression.slabs,
-                "cut each compression sweep into this many slabs (even; 0: the whole box), moved in two colours")
-      ->capture_default_str();
-  s->add_option("--mc-threads", p.compression.threads,
-                "threads that move one colour's slabs at once (the moves do not depend on it)")
-      ->capture_default_str();
   c.delta_option =
       s->add_option("--delta", c.delta, "drop-and-roll path budget per turn (σ), or inf")->capture_default_str();
   s->add_option("--drop-max-sweeps", p.drop_and_roll.max_sweeps, "drop-and-roll sweep cap per cycle")

@@ -119,8 +119,6 @@ std::map<std::string, std::string> describe(const ShakingParameters& p) {
   m["mc_min_step"] = text(p.compression.min_step);
   m["mc_max_step"] = text(p.compression.max_step);
   if (p.compression.curve_sweeps) m["mc_visit_order"] = "z-order curve";  // absent: uniform random picks
-  // Absent: the whole box. The thread count is not recorded: the moves do not depend on it.
-  if (p.compression.slabs > 0) m["mc_slabs"] = std::to_string(p.compression.slabs) + " (x and y alternately)";
   m["drop_path_budget"] = text(p.drop_and_roll.path_budget);
   m["drop_max_sweeps"] = std::to_string(p.drop_and_roll.max_sweeps);
   // The stage's fixed choices are recorded too: they are part of what made the packing, and

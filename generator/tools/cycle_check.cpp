@@ -57,10 +57,6 @@ int main(int argc, char** argv) {
   auto* delta_option =
       app.add_option("--delta", delta, "the run's drop-and-roll path budget δ in σ (overrides the preset)");
   app.add_flag("--mc-curve-sweeps", p.compression.curve_sweeps, "the run visited along a Z-order curve");
-  app.add_option("--mc-slabs", p.compression.slabs, "the run's compression slabs (0: the whole box)")
-      ->capture_default_str();
-  app.add_option("--mc-threads", p.compression.threads, "threads that move the slabs (the moves do not depend on it)")
-      ->capture_default_str();
   app.add_option("--replay", cycles_to_run, "cycles to replay after the checkpoint")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);

@@ -25,7 +25,6 @@
 #include "arches/generator/Shaking.h"
 #include "arches/generator/ShakingDropAndRoll.h"
 #include "arches/generator/ShakingOutput.h"
-#include "arches/generator/WorkerTeam.h"
 #include "arches/schema/ConfigurationIO.h"
 #include "arches/schema/ConfigurationValidator.h"
 
@@ -376,7 +375,7 @@ namespace {
 
 // An expanded 200-sphere deposit compressed for 80 sweeps from a 0.4σ step: the step adapts to the
 // target, gravity compacts, and no sphere overlaps another or sinks through the floor.
-void expectCompressionCompactsWithoutOverlap(bool curve_sweeps, int slabs = 0) {
+void expectCompressionCompactsWithoutOverlap(bool curve_sweeps) {
   SequentialParameters sp;
   sp.n = 200;
   sp.box = {4.0, 4.0};
@@ -392,7 +391,6 @@ void expectCompressionCompactsWithoutOverlap(bool curve_sweeps, int slabs = 0) {
   options.sweeps = 80;
   options.initial_step = 0.4;
   options.curve_sweeps = curve_sweeps;
-  options.slabs = slabs;
   const CompressionReport r = mc.compress(random, options, options.initial_step);
   EXPECT_NEAR(r.last_acceptance, 0.4, 0.12);
   EXPECT_LT(r.final_step, 0.4);
@@ -501,109 +499,6 @@ TEST(MonteCarlo, CurveSweepsVisitEverySphereOnce) {
 }
 
 TEST(MonteCarlo, CurveSweepsCompactWithoutOverlap) { expectCompressionCompactsWithoutOverlap(true); }
-
-TEST(MonteCarlo, SlabCompressionCompactsWithoutOverlap) {
-  // 1σ slabs: most moves near a slab's edge, where a wrong refusal would let spheres overlap.
-  expectCompressionCompactsWithoutOverlap(false, 4);
-  expectCompressionCompactsWithoutOverlap(true, 2);
-}
-
-namespace {
-
-struct SlabRun {
-  std::vector<Vec3> positions;
-  CompressionReport report;
-};
-
-// A 600-sphere bed in a 10σ box, expanded, compressed in slabs at a fixed 0.02σ step: 2.5σ slabs
-// (four) are wider than σ plus two skins (2.2σ), so a team runs a colour's two slabs at once.
-SlabRun compressInSlabs(int slabs, int threads, bool curve_sweeps) {
-  SequentialParameters sp;
-  sp.n = 600;
-  sp.box = {10.0, 10.0};
-  sp.seed = 6;
-  DepositResult deposit = runSequentialDeposit(sp);
-  Packing& packing = deposit.packing;
-  CellList cells = cellsOf(packing);
-  expand(packing, cells, 0.2, expansionOrigin(packing));
-  MonteCarlo mc(packing, cells);
-  MonteCarloOptions options;
-  options.sweeps = 40;
-  options.adapt_step = false;
-  options.initial_step = 0.02;
-  options.slabs = slabs;
-  options.threads = threads;
-  options.curve_sweeps = curve_sweeps;
-  Random random(21);
-  SlabRun run;
-  run.report = mc.compress(random, options, options.initial_step);
-  for (std::size_t i = 0; i < packing.mobileCount(); ++i) {
-    const int id = static_cast<int>(i);
-    EXPECT_FALSE(mc.overlaps(id, packing.position(id))) << "sphere " << id;
-    run.positions.push_back(packing.position(id));
-  }
-  return run;
-}
-
-}  // namespace
-
-TEST(MonteCarlo, SlabsMoveTheSameOnAnyNumberOfThreads) {
-  for (const bool curve : {false, true}) {
-    const SlabRun one = compressInSlabs(4, 1, curve);
-    EXPECT_EQ(one.report.concurrent_phases, 0u);
-    EXPECT_GT(one.report.moves.accepted, one.report.moves.trials / 10);
-    for (const int threads : {2, 3}) {
-      const SlabRun many = compressInSlabs(4, threads, curve);
-      EXPECT_GT(many.report.concurrent_phases, many.report.serial_phases) << "the slabs must run at once to test that";
-      EXPECT_EQ(many.report.moves.accepted, one.report.moves.accepted);
-      ASSERT_EQ(many.positions, one.positions) << threads << " threads, curve " << curve;
-    }
-    // The check can tell runs apart: the slabs change the moves, as another slab count does.
-    EXPECT_NE(compressInSlabs(0, 1, curve).positions, one.positions);
-    EXPECT_NE(compressInSlabs(2, 1, curve).positions, one.positions);
-  }
-}
-
-TEST(MonteCarlo, SlabsAreValidatedAndRecordedOnlyWhenOn) {
-  MonteCarloOptions o;
-  for (const int bad : {-2, 1, 3, 2 * kMaxSlabs}) {
-    o.slabs = bad;
-    EXPECT_THROW(validate(o), InvalidGeometry) << bad;
-  }
-  o.slabs = 4;
-  o.threads = 0;
-  EXPECT_THROW(validate(o), InvalidGeometry);
-  o.threads = 2;
-  EXPECT_NO_THROW(validate(o));
-  ShakingParameters p;
-  EXPECT_EQ(describe(p).count("mc_slabs"), 0u) << "earlier runs' ids and fingerprints stay the same";
-  p.compression.slabs = 6;
-  const auto with_slabs = describe(p);
-  EXPECT_EQ(with_slabs.at("mc_slabs"), "6 (x and y alternately)");
-  p.compression.threads = 2;
-  EXPECT_EQ(describe(p), with_slabs) << "the thread count does not change the moves, so it is not a parameter";
-}
-
-TEST(WorkerTeam, RunsEveryTaskOnceAndPassesOnAFailure) {
-  for (const int threads : {1, 2, 4}) {
-    WorkerTeam team(threads);
-    EXPECT_EQ(team.size(), threads);
-    for (int batch = 0; batch < 200; ++batch) {
-      std::vector<int> calls(static_cast<std::size_t>(batch % 7));
-      team.run(calls.size(), [&](std::size_t i) { ++calls[i]; });
-      for (const int c : calls) ASSERT_EQ(c, 1) << threads << " threads, batch " << batch;
-    }
-    std::vector<int> calls(5);
-    EXPECT_THROW(team.run(calls.size(),
-                          [&](std::size_t i) {
-                            ++calls[i];
-                            if (i == 2) throw std::runtime_error("task 2");
-                          }),
-                 std::runtime_error);
-    for (const int c : calls) EXPECT_EQ(c, 1) << "the other tasks still ran";
-  }
-  EXPECT_THROW(WorkerTeam(0), std::invalid_argument);
-}
 
 TEST(MonteCarlo, CurveSweepsAreRecordedOnlyWhenOn) {
   ShakingParameters p;

@@ -6,14 +6,12 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
-#include <memory>
 #include <utility>
 #include <vector>
 
 #include "arches/core/CellList.h"
 #include "arches/core/Random.h"
 #include "arches/generator/Packing.h"
-#include "arches/generator/WorkerTeam.h"
 
 namespace arches::generator {
 
@@ -28,20 +26,7 @@ struct MonteCarloOptions {
   // Study: each compression sweep visits every mobile sphere once, in the order of a Z-order curve
   // through 1σ cells fixed at the start of the compression, instead of N uniform random picks.
   bool curve_sweeps = false;
-  // Slab decomposition (a one-dimensional checkerboard, as HOOMD-blue's HPMC splits a box into
-  // cells): 0 is the whole box. An even count K >= 2 cuts the box, at every compression sweep,
-  // into K equal slabs across x (even sweeps) or y (odd sweeps) at a uniformly random offset; the
-  // even-numbered slabs move first, then the odd-numbered ones, each slab's spheres making as many
-  // trials as the slab holds, from a random stream of the slab's own, and a move that would leave
-  // its slab is refused. Each refusal is symmetric, so every move keeps detailed balance. Slabs of
-  // one colour are a slab apart, so when a slab is wider than σ plus twice the Verlet skin no
-  // sphere of one can see a sphere of another, and they can run at once without changing a move.
-  int slabs = 0;
-  // Threads that run one colour's slabs at once (slabs >= 4). The moves do not depend on it.
-  int threads = 1;
 };
-
-inline constexpr int kMaxSlabs = 1024;
 
 struct SweepCount {
   std::size_t trials = 0;
@@ -53,8 +38,6 @@ struct CompressionReport {
   SweepCount moves;       // over all sweeps
   double final_step = 0;  // step after the last adaptation (σ)
   double last_acceptance = 0;
-  // Slabs: phases (one colour of one sweep, between list rebuilds) run on one thread and at once.
-  std::size_t serial_phases = 0, concurrent_phases = 0;
 };
 
 // Throws InvalidGeometry naming the bad value.
@@ -89,9 +72,7 @@ class MonteCarlo {
   // spheres that moved at most d_j, so the lists stay complete while 2·max d + √3·step < skin;
   // the overlap test then gives exactly the cell-list answer, so results do not depend on them.
   void buildNeighbours(double step);
-  // Scans the list only up to reference distances below √cut2 (see runSweep), reading the
-  // positions from the packing or, for slabs, from the line-per-sphere copy.
-  template <bool kOwnCopy>
+  // Scans the list only up to reference distances below √cut2 (see runSweep).
   bool overlapsNeighbour(std::size_t mobile, const Vec3& p, float cut2) const;
   // Accepted moves leave the cell list behind (the Verlet lists do not need it, so a move costs
   // no cell lookup); syncCells() moves every mobile sphere to its cell before the lists are rebuilt
@@ -103,37 +84,6 @@ class MonteCarlo {
   void syncCells();
   void orderVisits();
 
-  // One stream of trial moves: a whole-box sweep, or one slab's share of a phase.
-  struct Slab {
-    int axis = -1;  // 0: x, 1: y; -1: no slab (the whole box)
-    int index = 0, count = 0;
-    double offset = 0, length = 0, per_length = 0;  // slabs start at offset + k·length/count
-    int of(double coordinate) const;                // the slab of a wrapped coordinate
-  };
-  struct TrialStream {
-    explicit TrialStream(const Random& r) : random(r) {}
-    Random random;
-    const std::uint32_t* visits = nullptr;  // the spheres to visit; nullptr: every mobile sphere
-    std::size_t n_visits = 0;
-    bool in_order = false;  // visit visits[k] at trial k; otherwise draw each trial's sphere
-    std::size_t trials = 0, done = 0;
-    std::size_t next = 0;  // the next trial's sphere, once drawn
-    bool next_drawn = false;
-    Slab slab;
-    double max_displacement = 0, max_displacement2 = 0;  // since the lists were built
-    SweepCount count;
-  };
-  // Makes the stream's remaining trials. The whole box (kSlab false) rebuilds the lists when they
-  // go stale; a slab cannot (others may be running), so it returns false at that point instead
-  // and the caller rebuilds and resumes it. Returns true when every trial is made.
-  template <bool kLists, bool kSlab, bool kOwnCopy>
-  bool runTrials(TrialStream& stream, double step, double temperature);
-  CompressionReport compressInSlabs(Random& random, const MonteCarloOptions& options, double step);
-  // Runs the streams of one colour to the end, rebuilding the lists between rounds as they need.
-  void runPhase(std::vector<TrialStream>& streams, double step, double temperature, double slab_width,
-                CompressionReport& report);
-  bool listsStale(double max_displacement, double step) const;
-
   Packing& packing_;
   CellList& cells_;
   double sigma_;
@@ -144,17 +94,12 @@ class MonteCarlo {
     int id;
     float reference_distance2;  // squared distance at the build, rounded down; ascending per list
   };
-  // Neighbours of mobile m: neighbours_[first_[m] .. first_[m + 1]), the last a sentinel (id −1,
-  // infinite distance) that ends every scan.
+  // Neighbours of mobile m: from neighbours_[first_[m]] up to a sentinel (id −1, infinite
+  // distance) that ends every scan. The lists lie in id order, or along the curve for curve sweeps.
   std::vector<std::uint32_t> first_;
   std::vector<Neighbour> neighbours_;
-  std::vector<Vec3> reference_;  // mobile positions when the lists were built
-  struct BuildChunk {            // scratch of buildNeighbours: one range of spheres' lists
-    std::vector<Neighbour> neighbours;
-    std::vector<std::uint32_t> first;
-    std::vector<std::pair<double, int>> by_distance;
-  };
-  std::vector<BuildChunk> build_chunks_;
+  std::vector<Vec3> reference_;                      // mobile positions when the lists were built
+  std::vector<std::pair<double, int>> by_distance_;  // scratch of buildNeighbours
   double skin_ = 0;
   double max_displacement_ = 0;   // largest displacement of a mobile sphere since the build
   double max_displacement2_ = 0;  // its square (compared per move without a square root)
@@ -162,18 +107,6 @@ class MonteCarlo {
   bool curve_sweeps_ = false;
   std::vector<std::uint32_t> visit_order_;  // mobile ids along the curve (curve_sweeps)
   bool built_ = false;
-  std::unique_ptr<WorkerTeam> team_;         // slabs with threads > 1
-  std::vector<std::uint32_t> slab_members_;  // scratch of compressInSlabs: mobile ids by slab
-  std::vector<std::size_t> slab_start_;
-  // Slabs move spheres whose ids interleave in memory: in the packing's array a sphere of one
-  // slab shares a cache line with spheres of another, and two threads writing them took every
-  // gain of the second one. So slabs run by a team move a copy with one cache line per sphere,
-  // written back to the packing before each list rebuild and at the end.
-  struct alignas(64) OwnPosition {
-    Vec3 p;
-  };
-  std::vector<OwnPosition> own_positions_;
-  void copyOwnPositionsToPacking();
 };
 
 inline constexpr double kInfiniteTemperature = std::numeric_limits<double>::infinity();
