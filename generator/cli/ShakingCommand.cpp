@@ -75,7 +75,7 @@ CLI::App* addShakingCommand(CLI::App& app, ShakingCommandOptions& c) {
   s->add_option("--mc-step", p.compression.initial_step, "initial trial half-width (σ)")->capture_default_str();
   s->add_flag("--mc-fixed-step", c.fixed_step, "do not adapt the compression step");
   s->add_flag("--mc-curve-sweeps", p.compression.curve_sweeps,
-              "study: visit the spheres along a Z-order curve in each compression sweep");
+              "visit the spheres along a Z-order curve in each compression sweep (large boxes: with --mc-sweeps 870)");
   c.delta_option =
       s->add_option("--delta", c.delta, "drop-and-roll path budget per turn (σ), or inf")->capture_default_str();
   s->add_option("--drop-max-sweeps", p.drop_and_roll.max_sweeps, "drop-and-roll sweep cap per cycle")

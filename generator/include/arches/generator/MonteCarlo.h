@@ -23,8 +23,10 @@ struct MonteCarloOptions {
   double initial_step = 0.05;      // half-width of the cubic trial displacement (σ)
   double min_step = 1e-5;          // bounds of the adapted step (σ)
   double max_step = 0.5;
-  // Study: each compression sweep visits every mobile sphere once, in the order of a Z-order curve
-  // through 1σ cells fixed at the start of the compression, instead of N uniform random picks.
+  // Each compression sweep visits every mobile sphere once, in the order of a Z-order curve through
+  // 1σ cells fixed at the start of the compression, instead of N uniform random picks. Off by
+  // default (another trajectory); with 870 sweeps it keeps the presets' φ, and its cost per sphere
+  // stays flat to 10⁵ spheres (docs/shaking.md, "Visiting along a curve").
   bool curve_sweeps = false;
 };
 
