@@ -104,9 +104,9 @@ void MonteCarlo::buildNeighbours(double step) {
   neighbours_.clear();
   reference_.resize(n_mobile);
   // Curve sweeps visit the spheres along the curve, so their lists are laid out in that order:
-  // consecutive visits then read consecutive memory (a third off a trial at 10⁵ spheres,
-  // docs/shaking.md). A list is found by first_[id] and ends at its sentinel, so the layout
-  // changes nothing else.
+  // consecutive visits then read consecutive memory (docs/shaking.md, "The lists along the curve
+  // too"). A list is found by first_[id] and ends at its sentinel, so the layout changes nothing
+  // else.
   const bool along_curve = curve_sweeps_ && visit_order_.size() == n_mobile;
   for (std::size_t k = 0; k < n_mobile; ++k) {
     const std::size_t m = along_curve ? visit_order_[k] : k;

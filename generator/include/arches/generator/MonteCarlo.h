@@ -76,11 +76,10 @@ class MonteCarlo {
   void buildNeighbours(double step);
   // Scans the list only up to reference distances below √cut2 (see runSweep).
   bool overlapsNeighbour(std::size_t mobile, const Vec3& p, float cut2) const;
-  // Accepted moves leave the cell list behind (the Verlet lists do not need it, so a move costs
-  // no cell lookup); syncCells() moves every mobile sphere to its cell before the lists are rebuilt
-  // and before sweep() or compress() return, so callers always see an exact cell list.
-  // With the Verlet lists, accepted moves are deferred in the cell list as above; with the cell
-  // list alone (sweep()), each accepted move updates it at once.
+  // With the Verlet lists, accepted moves leave the cell list behind (the lists do not need it, so
+  // a move costs no cell lookup); syncCells() moves every mobile sphere to its cell before the
+  // lists are rebuilt and before sweep() or compress() return, so callers always see an exact cell
+  // list. With the cell list alone (sweep()), each accepted move updates it at once.
   enum class NeighbourSource { VerletLists, Cells };
   SweepCount runSweep(Random& random, double step, double temperature, NeighbourSource source);
   void syncCells();
